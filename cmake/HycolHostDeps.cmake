@@ -1,0 +1,19 @@
+# Every host dependency comes from a Debian 12 package; nothing is vendored.
+# The package names are kept in one list, `run` (deps_host), so that setup and
+# this file agree.
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)          # libeigen3-dev
+find_package(fcl 0.7 REQUIRED)                       # libfcl-dev (+ libccd-dev)
+find_package(assimp REQUIRED)                        # libassimp-dev
+find_package(yaml-cpp REQUIRED)                      # libyaml-cpp-dev
+find_package(nlohmann_json 3.10 REQUIRED)            # nlohmann-json3-dev
+find_package(CLI11 REQUIRED)                         # libcli11-dev
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)      # liburdfdom-dev
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)      # libtinyxml-dev (URDF/SRDF XML)
+find_package(Threads REQUIRED)
+if(HYCOL_BUILD_TESTS)
+  find_package(GTest REQUIRED)                       # libgtest-dev, libgmock-dev
+endif()
+if(HYCOL_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)                   # libbenchmark-dev
+endif()

@@ -1,0 +1,26 @@
+# Host toolchain: the robot-model library and the hycol CLI.
+add_library(hycol_host
+  src/geometry.cpp
+  src/model.cpp
+  src/kinematics.cpp
+  src/resource_resolver.cpp
+  src/mesh_loader.cpp
+  src/urdf_loader.cpp
+  src/robot_config.cpp
+  src/collision_scene.cpp)
+target_include_directories(hycol_host PUBLIC include)
+target_link_libraries(hycol_host
+  PUBLIC Eigen3::Eigen fcl hycol_sanitizers
+  PRIVATE hycol_warnings assimp::assimp yaml-cpp PkgConfig::URDFDOM PkgConfig::TINYXML)
+target_compile_definitions(hycol_host PUBLIC HYCOL_VERSION="${PROJECT_VERSION}")
+
+add_executable(hycol
+  tools/hycol/main.cpp
+  tools/hycol/cli_common.cpp
+  tools/hycol/cmd_inspect.cpp
+  tools/hycol/cmd_fk.cpp)
+target_link_libraries(hycol PRIVATE hycol_host hycol_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(HYCOL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

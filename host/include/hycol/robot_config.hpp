@@ -1,0 +1,55 @@
+// The per-robot configuration file, host/robots/<name>/robot.yaml.
+//
+// Schema (docs/robot-config.md): every key is checked; an unknown key or a
+// value of the wrong type is an InputError naming the file, line and key.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hycol/model.hpp"
+#include "hycol/resource_resolver.hpp"
+
+namespace hycol {
+
+struct RobotConfig {
+  std::string path;   // the YAML file itself
+  std::string name;
+  std::string urdf;   // path relative to the config, absolute, or package:// URL
+  std::string srdf;   // optional, same forms
+  // package name -> folder (relative to the config file's folder); in file order.
+  std::vector<std::pair<std::string, std::string>> package_paths;
+  std::vector<std::string> joint_order;  // empty: URDF order
+  int joint_order_line = 0;
+  std::optional<Interval> default_sampling_range;
+  std::map<std::string, Interval> sampling_range;  // per joint name
+  std::map<std::string, int> sampling_range_line;
+  std::vector<std::pair<std::string, std::string>> ignore_pairs;
+  std::vector<int> ignore_pairs_line;
+};
+
+RobotConfig load_robot_config(const std::string& path);
+
+// A robot ready for the tools: its config (synthesised for a bare URDF) and model.
+struct Robot {
+  RobotConfig config;
+  std::string urdf_path;  // resolved
+  std::string srdf_path;  // resolved, "" if none
+  Model model;
+  std::vector<std::pair<int, int>> ignored_pairs;  // link indices, a < b
+};
+
+struct LoadOptions {
+  // "NAME=DIR" mappings from the command line; they take precedence over the
+  // config's package_paths, which take precedence over ROS_PACKAGE_PATH.
+  std::vector<std::string> package_paths;
+  bool use_ros_package_path = true;
+};
+
+// `path` is a robot config (.yaml/.yml) or a URDF file (anything else).
+Robot load_robot(const std::string& path, const LoadOptions& options = {});
+
+}  // namespace hycol

@@ -1,0 +1,111 @@
+#include "hycol/collision_scene.hpp"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <limits>
+#include <map>
+
+#include "hycol/error.hpp"
+
+namespace hycol {
+namespace {
+
+std::shared_ptr<fcl::CollisionGeometryd> make_bvh(const TriangleMesh& mesh) {
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Vector3d> points(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(points.size()));
+  bvh->addSubModel(points, triangles);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  return bvh;
+}
+
+}  // namespace
+
+CollisionModel::CollisionModel(const Model& model) : model_(&model) {
+  // Elements sharing one mesh (same file and scale) share one BVH.
+  std::map<const TriangleMesh*, std::shared_ptr<fcl::CollisionGeometryd>> bvhs;
+  for (const CollisionElement& element : model.collision) {
+    std::shared_ptr<fcl::CollisionGeometryd> g;
+    if (const auto* box = std::get_if<Box>(&element.shape)) {
+      g = std::make_shared<fcl::Boxd>(box->size);
+    } else if (const auto* cyl = std::get_if<Cylinder>(&element.shape)) {
+      g = std::make_shared<fcl::Cylinderd>(cyl->radius, cyl->length);
+    } else if (const auto* sphere = std::get_if<Sphere>(&element.shape)) {
+      g = std::make_shared<fcl::Sphered>(sphere->radius);
+    } else {
+      const Mesh& mesh = std::get<Mesh>(element.shape);
+      auto& cached = bvhs[mesh.data.get()];
+      if (!cached) cached = make_bvh(*mesh.data);
+      g = cached;
+    }
+    g->computeLocalAABB();
+    geometries_.push_back(std::move(g));
+  }
+}
+
+CollisionData::CollisionData(const CollisionModel& cmodel) : cmodel_(&cmodel) {
+  for (const auto& g : cmodel.geometries()) objects_.push_back(std::make_unique<fcl::CollisionObjectd>(g));
+}
+CollisionData::~CollisionData() = default;
+CollisionData::CollisionData(CollisionData&&) noexcept = default;
+CollisionData& CollisionData::operator=(CollisionData&&) noexcept = default;
+
+void CollisionData::update(const Data& data) {
+  const Model& model = cmodel_->model();
+  for (std::size_t e = 0; e < objects_.size(); ++e) {
+    const CollisionElement& element = model.collision[e];
+    objects_[e]->setTransform(data.link_placement[static_cast<std::size_t>(element.link)] * element.origin);
+    objects_[e]->computeAABB();
+  }
+}
+
+bool collide(const CollisionModel& cmodel, CollisionData& cdata, int link_a, int link_b) {
+  const Model& model = cmodel.model();
+  const fcl::CollisionRequestd request;  // one contact is enough for a yes/no
+  for (int ea : model.links[static_cast<std::size_t>(link_a)].collision) {
+    for (int eb : model.links[static_cast<std::size_t>(link_b)].collision) {
+      fcl::CollisionResultd result;
+      fcl::collide(&cdata.object(static_cast<std::size_t>(ea)), &cdata.object(static_cast<std::size_t>(eb)), request,
+                   result);
+      if (result.isCollision()) return true;
+    }
+  }
+  return false;
+}
+
+PairDistance distance(const CollisionModel& cmodel, CollisionData& cdata, int link_a, int link_b) {
+  const Model& model = cmodel.model();
+  const auto& ca = model.links[static_cast<std::size_t>(link_a)].collision;
+  const auto& cb = model.links[static_cast<std::size_t>(link_b)].collision;
+  if (ca.empty() || cb.empty())
+    throw RuntimeFailure("distance: link '" + model.links[static_cast<std::size_t>(ca.empty() ? link_a : link_b)].name +
+                         "' has no collision geometry");
+  PairDistance best{std::numeric_limits<double>::infinity(), {}, {}, -1, -1};
+  fcl::DistanceRequestd request;
+  request.enable_nearest_points = true;
+  request.enable_signed_distance = true;
+  for (int ea : ca) {
+    for (int eb : cb) {
+      fcl::DistanceResultd result;
+      fcl::distance(&cdata.object(static_cast<std::size_t>(ea)), &cdata.object(static_cast<std::size_t>(eb)), request,
+                    result);
+      if (result.min_distance < best.distance) {
+        best = {result.min_distance, result.nearest_points[0], result.nearest_points[1], ea, eb};
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace hycol

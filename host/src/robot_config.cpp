@@ -1,0 +1,244 @@
+#include "hycol/robot_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "hycol/error.hpp"
+#include "hycol/urdf_loader.hpp"
+
+namespace fs = std::filesystem;
+
+namespace hycol {
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& message) const {
+    const YAML::Mark mark = node.Mark();
+    const std::string line = mark.line >= 0 ? ":" + std::to_string(mark.line + 1) : "";
+    throw InputError(path_ + line + ": " + key + ": " + message);
+  }
+
+  int line(const YAML::Node& node) const { return node.Mark().line + 1; }
+
+  void expect_map(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsMap()) fail(node, key, "expected a mapping");
+  }
+
+  void check_keys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed) const {
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(kv.first, where.empty() ? key : where + "." + key, "unknown key (expected one of: " + list + ")");
+      }
+    }
+  }
+
+  std::string string(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, key, "expected a string");
+    return node.as<std::string>();
+  }
+
+  // A number, or pi written as "pi", "-pi", "2*pi", "pi/2", "-3*pi/4".
+  double number(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, key, "expected a number");
+    const std::string text = node.Scalar();
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(text, &used);
+      if (used == text.size() && std::isfinite(v)) return v;
+    } catch (const std::exception&) {
+    }
+    std::string t;
+    for (char c : text)
+      if (c != ' ') t += c;
+    double sign = 1;
+    if (!t.empty() && (t[0] == '-' || t[0] == '+')) {
+      sign = t[0] == '-' ? -1 : 1;
+      t.erase(0, 1);
+    }
+    double factor = 1, divisor = 1;
+    const auto pi = t.find("pi");
+    if (pi != std::string::npos) {
+      const std::string before = t.substr(0, pi), after = t.substr(pi + 2);
+      bool ok = true;
+      auto parse = [&](const std::string& s, double& out) {
+        try {
+          std::size_t used = 0;
+          out = std::stod(s, &used);
+          ok = ok && used == s.size() && out > 0;
+        } catch (const std::exception&) {
+          ok = false;
+        }
+      };
+      if (!before.empty()) {
+        if (before.back() != '*') ok = false;
+        else parse(before.substr(0, before.size() - 1), factor);
+      }
+      if (!after.empty()) {
+        if (after[0] != '/') ok = false;
+        else parse(after.substr(1), divisor);
+      }
+      if (ok) return sign * factor * M_PI / divisor;
+    }
+    fail(node, key, "expected a number or a multiple of pi, got '" + text + "'");
+  }
+
+  Interval interval(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsSequence() || node.size() != 2) fail(node, key, "expected [lower, upper]");
+    Interval r{number(node[0], key), number(node[1], key)};
+    if (!(r.lower < r.upper)) fail(node, key, "lower must be below upper");
+    return r;
+  }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+RobotConfig load_robot_config(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": robot config not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+  Reader r(path);
+  RobotConfig config;
+  config.path = path;
+  if (!root.IsMap()) throw InputError(path + ": expected a mapping at the top level");
+  r.check_keys(root, "", {"name", "urdf", "srdf", "package_paths", "joints", "sampling_range", "ignore_pairs"});
+  try {
+    if (root["name"]) config.name = r.string(root["name"], "name");
+    if (!root["urdf"]) throw InputError(path + ": urdf: required key is missing");
+    config.urdf = r.string(root["urdf"], "urdf");
+    if (root["srdf"]) config.srdf = r.string(root["srdf"], "srdf");
+    if (const YAML::Node pp = root["package_paths"]) {
+      r.expect_map(pp, "package_paths");
+      for (const auto& kv : pp) {
+        const std::string name = kv.first.as<std::string>();
+        config.package_paths.emplace_back(name, r.string(kv.second, "package_paths." + name));
+      }
+    }
+    if (const YAML::Node joints = root["joints"]) {
+      if (!joints.IsSequence()) r.fail(joints, "joints", "expected a list of joint names");
+      config.joint_order_line = r.line(joints);
+      for (const auto& j : joints) config.joint_order.push_back(r.string(j, "joints"));
+    }
+    if (const YAML::Node sr = root["sampling_range"]) {
+      r.expect_map(sr, "sampling_range");
+      for (const auto& kv : sr) {
+        const std::string name = kv.first.as<std::string>();
+        const Interval range = r.interval(kv.second, "sampling_range." + name);
+        if (name == "default") {
+          config.default_sampling_range = range;
+        } else {
+          config.sampling_range[name] = range;
+          config.sampling_range_line[name] = r.line(kv.first);
+        }
+      }
+    }
+    if (const YAML::Node ip = root["ignore_pairs"]) {
+      if (!ip.IsSequence()) r.fail(ip, "ignore_pairs", "expected a list of [link, link] pairs");
+      for (const auto& pair : ip) {
+        if (!pair.IsSequence() || pair.size() != 2) r.fail(pair, "ignore_pairs", "expected [link, link]");
+        config.ignore_pairs.emplace_back(r.string(pair[0], "ignore_pairs"), r.string(pair[1], "ignore_pairs"));
+        config.ignore_pairs_line.push_back(r.line(pair));
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  return config;
+}
+
+namespace {
+bool is_yaml(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  return ext == ".yaml" || ext == ".yml";
+}
+}  // namespace
+
+Robot load_robot(const std::string& path, const LoadOptions& options) {
+  Robot robot;
+  ResourceResolver resolver;
+  for (const std::string& mapping : options.package_paths) {
+    auto [name, dir] = ResourceResolver::parse_mapping(mapping);
+    resolver.add_package(name, fs::absolute(dir).lexically_normal().string(), "--package-path");
+  }
+  UrdfOptions urdf_options;
+  if (is_yaml(path)) {
+    robot.config = load_robot_config(path);
+    const fs::path config_dir = fs::absolute(path).parent_path();
+    for (const auto& [name, dir] : robot.config.package_paths) {
+      const fs::path p(dir);
+      resolver.add_package(name, (p.is_absolute() ? p : config_dir / p).lexically_normal().string(), path);
+    }
+    urdf_options.joint_order = robot.config.joint_order;
+    urdf_options.joint_order_origin = path + ":" + std::to_string(robot.config.joint_order_line);
+  } else {
+    robot.config.path = "";
+    robot.config.urdf = path;
+  }
+  if (options.use_ros_package_path) {
+    if (const char* env = std::getenv("ROS_PACKAGE_PATH")) resolver.add_search_path_list(env, "ROS_PACKAGE_PATH");
+  }
+  const std::string referrer = robot.config.path.empty() ? fs::absolute(path).string() : fs::absolute(path).string();
+  if (robot.config.path.empty()) {
+    robot.urdf_path = fs::absolute(path).lexically_normal().string();
+  } else {
+    try {
+      robot.urdf_path = resolver.resolve(robot.config.urdf, referrer);
+      if (!robot.config.srdf.empty()) robot.srdf_path = resolver.resolve(robot.config.srdf, referrer);
+    } catch (const InputError& e) {
+      throw InputError(std::string(e.what()));
+    }
+  }
+  std::error_code ec;
+  if (!fs::is_regular_file(robot.urdf_path, ec))
+    throw InputError((robot.config.path.empty() ? robot.urdf_path : path + ": urdf: " + robot.urdf_path) + ": file not found");
+  if (!robot.srdf_path.empty() && !fs::is_regular_file(robot.srdf_path, ec))
+    throw InputError(path + ": srdf: " + robot.srdf_path + ": file not found");
+
+  robot.model = load_urdf(robot.urdf_path, resolver, urdf_options);
+  if (robot.config.name.empty()) robot.config.name = robot.model.name;
+
+  Model& model = robot.model;
+  for (int q = 0; q < model.nq(); ++q) {
+    const Joint& joint = model.actuated_joint(q);
+    Interval range = model.sampling_range[static_cast<std::size_t>(q)];
+    if (robot.config.default_sampling_range) range = *robot.config.default_sampling_range;
+    auto it = robot.config.sampling_range.find(joint.name);
+    if (it != robot.config.sampling_range.end()) range = it->second;
+    model.sampling_range[static_cast<std::size_t>(q)] = range;
+  }
+  for (const auto& [name, range] : robot.config.sampling_range) {
+    const int j = model.joint_index(name);
+    if (j < 0 || !model.joints[static_cast<std::size_t>(j)].actuated())
+      throw InputError(path + ":" + std::to_string(robot.config.sampling_range_line[name]) + ": sampling_range." + name +
+                       ": not an actuated joint");
+  }
+  for (std::size_t i = 0; i < robot.config.ignore_pairs.size(); ++i) {
+    const auto& [a, b] = robot.config.ignore_pairs[i];
+    const std::string at = path + ":" + std::to_string(robot.config.ignore_pairs_line[i]) + ": ignore_pairs: ";
+    const int la = model.link_index(a), lb = model.link_index(b);
+    if (la < 0) throw InputError(at + "unknown link '" + a + "'");
+    if (lb < 0) throw InputError(at + "unknown link '" + b + "'");
+    if (la == lb) throw InputError(at + "a link cannot be paired with itself ('" + a + "')");
+    robot.ignored_pairs.emplace_back(std::min(la, lb), std::max(la, lb));
+  }
+  return robot;
+}
+
+}  // namespace hycol

@@ -1,0 +1,283 @@
+#include "hycol/urdf_loader.hpp"
+
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <urdf_parser/urdf_parser.h>
+
+#include "hycol/error.hpp"
+#include "hycol/mesh_loader.hpp"
+
+namespace hycol {
+namespace {
+
+// urdfdom reports problems through console_bridge; keep the first error so that
+// it becomes part of our one-line message instead of noise on stderr.
+class CapturingOutput : public console_bridge::OutputHandler {
+ public:
+  CapturingOutput() { console_bridge::useOutputHandler(this); }
+  ~CapturingOutput() override { console_bridge::restorePreviousOutputHandler(); }
+  CapturingOutput(const CapturingOutput&) = delete;
+  CapturingOutput& operator=(const CapturingOutput&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+
+std::string one_line(std::string text) {
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  Eigen::Quaterniond r(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  t.linear() = r.normalized().toRotationMatrix();
+  return t;
+}
+
+struct XmlFacts {
+  std::vector<std::string> joint_order;  // document order
+  std::map<std::string, int> joint_line;
+  std::map<std::string, int> link_line;
+};
+
+// First pass with tinyxml: XML errors with their line, document order of the
+// joints (urdfdom keeps them in a map) and line numbers for later messages.
+XmlFacts read_xml_facts(const std::string& path, const std::string& text) {
+  TiXmlDocument doc;
+  doc.Parse(text.c_str());
+  if (doc.Error())
+    throw InputError(path + ":" + std::to_string(doc.ErrorRow()) + ": malformed XML: " + doc.ErrorDesc());
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) throw InputError(path + ": malformed URDF: no <robot> element");
+  XmlFacts facts;
+  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    const char* name = e->Attribute("name");
+    if (name == nullptr) throw InputError(path + ":" + std::to_string(e->Row()) + ": <joint> without a name");
+    facts.joint_order.emplace_back(name);
+    facts.joint_line[name] = e->Row();
+    if (e->FirstChildElement("mimic") != nullptr)
+      throw InputError(path + ":" + std::to_string(e->Row()) + ": joint '" + name +
+                       "': mimic joints are not supported yet");
+  }
+  for (const TiXmlElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
+    if (const char* name = e->Attribute("name")) facts.link_line[name] = e->Row();
+  }
+  return facts;
+}
+
+std::string where(const std::string& path, const std::map<std::string, int>& lines, const std::string& name) {
+  auto it = lines.find(name);
+  return it == lines.end() ? path : path + ":" + std::to_string(it->second);
+}
+
+}  // namespace
+
+void compute_support(Model& model) {
+  const std::size_t nq = model.actuated.size();
+  model.moves.assign(model.links.size(), std::vector<bool>(nq, false));
+  // Parents come first, so each link inherits its parent's set, plus its own joint.
+  for (const Joint& joint : model.joints) {
+    auto& child = model.moves[static_cast<std::size_t>(joint.child_link)];
+    child = model.moves[static_cast<std::size_t>(joint.parent_link)];
+    if (joint.actuated()) child[static_cast<std::size_t>(joint.q_index)] = true;
+  }
+}
+
+Model load_urdf(const std::string& urdf_path, const ResourceResolver& resolver, const UrdfOptions& options) {
+  std::ifstream in(urdf_path, std::ios::binary);
+  if (!in) throw InputError(urdf_path + ": cannot open URDF file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  const XmlFacts facts = read_xml_facts(urdf_path, text);
+
+  urdf::ModelInterfaceSharedPtr urdf;
+  {
+    CapturingOutput capture;
+    urdf = urdf::parseURDF(text);
+    if (!urdf)
+      throw InputError(urdf_path + ": malformed URDF: " +
+                       (capture.first_error.empty() ? "urdfdom rejected the file" : one_line(capture.first_error)));
+  }
+  urdf::LinkConstSharedPtr root = urdf->getRoot();
+  if (!root) throw InputError(urdf_path + ": malformed URDF: no root link");
+
+  Model model;
+  model.name = urdf->getName();
+  std::map<std::string, int> document_rank;
+  for (std::size_t i = 0; i < facts.joint_order.size(); ++i) document_rank[facts.joint_order[i]] = static_cast<int>(i);
+
+  // Depth-first pre-order from the root with an explicit stack, children in
+  // document order: the model layout is deterministic and each leg's links are
+  // contiguous.
+  struct Pending {
+    urdf::JointSharedPtr joint;  // null for the root
+    std::size_t parent_link;
+  };
+  std::vector<urdf::LinkConstSharedPtr> urdf_links;
+  std::vector<Pending> stack{{nullptr, 0}};
+  while (!stack.empty()) {
+    const Pending item = stack.back();
+    stack.pop_back();
+    urdf::LinkConstSharedPtr link = item.joint ? urdf->getLink(item.joint->child_link_name) : root;
+    const std::size_t link_index = model.links.size();
+    model.links.push_back({link->name, -1, {}});
+    urdf_links.push_back(link);
+    if (item.joint) {
+      const urdf::JointSharedPtr& uj = item.joint;
+      const std::size_t parent_index = item.parent_link;
+      const std::string at = where(urdf_path, facts.joint_line, uj->name);
+      Joint joint;
+      joint.name = uj->name;
+      joint.parent_link = static_cast<int>(parent_index);
+      joint.child_link = static_cast<int>(link_index);
+      joint.origin = to_isometry(uj->parent_to_joint_origin_transform);
+      switch (uj->type) {
+        case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
+        case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
+        case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
+        case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
+        case urdf::Joint::FLOATING:
+          // Self-collision depends only on the actuated joints: a floating base is
+          // the identity here. Anywhere else it would be a free body we cannot model.
+          if (parent_index != 0)
+            throw InputError(at + ": joint '" + uj->name + "': floating joints are supported only at the root");
+          joint.type = JointType::Fixed;
+          joint.origin.setIdentity();
+          break;
+        default:
+          throw InputError(at + ": joint '" + uj->name + "': unsupported joint type (planar or unknown)");
+      }
+      if (uj->mimic) throw InputError(at + ": joint '" + uj->name + "': mimic joints are not supported yet");
+      if (joint.type != JointType::Fixed) {
+        Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
+        if (!axis.allFinite() || axis.norm() < 1e-9)
+          throw InputError(at + ": joint '" + uj->name + "': axis must be a non-zero vector");
+        joint.axis = axis.normalized();
+        if (uj->limits) {
+          if (joint.type != JointType::Continuous) joint.limits = {uj->limits->lower, uj->limits->upper};
+          if (uj->limits->velocity > 0) joint.velocity_limit = uj->limits->velocity;
+          if (uj->limits->effort > 0) joint.effort_limit = uj->limits->effort;
+        } else if (joint.type != JointType::Continuous) {
+          throw InputError(at + ": joint '" + uj->name + "': <limit> is required for " +
+                           joint_type_name(joint.type) + " joints");
+        }
+        if (joint.type != JointType::Continuous && !(joint.limits.lower < joint.limits.upper))
+          throw InputError(at + ": joint '" + uj->name + "': limit lower must be below upper");
+      }
+      model.links[link_index].parent_joint = static_cast<int>(model.joints.size());
+      model.joints.push_back(joint);
+    }
+    std::vector<urdf::JointSharedPtr> children = link->child_joints;
+    std::sort(children.begin(), children.end(),
+              [&](const auto& a, const auto& b) { return document_rank[a->name] < document_rank[b->name]; });
+    for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back({*it, link_index});
+  }
+  // Actuated order.
+  std::vector<std::string> order = options.joint_order;
+  const std::string order_at = options.joint_order_origin.empty() ? urdf_path : options.joint_order_origin;
+  std::set<std::string> actuated_names;
+  for (const Joint& j : model.joints)
+    if (j.type != JointType::Fixed) actuated_names.insert(j.name);
+  if (order.empty()) {
+    for (const std::string& name : facts.joint_order)
+      if (actuated_names.count(name)) order.push_back(name);
+  } else {
+    std::set<std::string> seen;
+    for (const std::string& name : order) {
+      if (!actuated_names.count(name))
+        throw InputError(order_at + ": joints: '" + name + "' is not an actuated joint of " + urdf_path);
+      if (!seen.insert(name).second) throw InputError(order_at + ": joints: '" + name + "' listed twice");
+    }
+    for (const std::string& name : actuated_names)
+      if (!seen.count(name)) throw InputError(order_at + ": joints: actuated joint '" + name + "' is missing");
+  }
+  for (const std::string& name : order) {
+    const int j = model.joint_index(name);
+    Joint& joint = model.joints[static_cast<std::size_t>(j)];
+    joint.q_index = static_cast<int>(model.actuated.size());
+    model.actuated.push_back(j);
+    Interval range = joint.limits;
+    if (!std::isfinite(range.lower) || !std::isfinite(range.upper)) {
+      if (joint.type == JointType::Prismatic)
+        throw InputError(order_at + ": joint '" + name + "': prismatic joint needs finite limits");
+      range = {-M_PI, M_PI};
+    }
+    model.sampling_range.push_back(range);
+  }
+
+  // Collision geometry.
+  MeshCache meshes;
+  for (std::size_t l = 0; l < model.links.size(); ++l) {
+    const urdf::LinkConstSharedPtr& ul = urdf_links[l];
+    const std::string at = where(urdf_path, facts.link_line, ul->name);
+    int element_number = 0;
+    for (const urdf::CollisionSharedPtr& uc : ul->collision_array) {
+      ++element_number;
+      if (!uc || !uc->geometry) throw InputError(at + ": link '" + ul->name + "': <collision> without geometry");
+      CollisionElement element;
+      element.link = static_cast<int>(l);
+      element.name = uc->name.empty() ? ul->name + "#" + std::to_string(element_number) : uc->name;
+      element.origin = to_isometry(uc->origin);
+      const urdf::Geometry& g = *uc->geometry;
+      auto positive = [&](double v, const char* what) {
+        if (!(v > 0) || !std::isfinite(v))
+          throw InputError(at + ": link '" + ul->name + "': " + what + " must be positive");
+        return v;
+      };
+      switch (g.type) {
+        case urdf::Geometry::BOX: {
+          const auto& b = static_cast<const urdf::Box&>(g);
+          element.shape = Box{Eigen::Vector3d(positive(b.dim.x, "box size"), positive(b.dim.y, "box size"),
+                                              positive(b.dim.z, "box size"))};
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& c = static_cast<const urdf::Cylinder&>(g);
+          element.shape = Cylinder{positive(c.radius, "cylinder radius"), positive(c.length, "cylinder length")};
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          const auto& s = static_cast<const urdf::Sphere&>(g);
+          element.shape = Sphere{positive(s.radius, "sphere radius")};
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          const auto& m = static_cast<const urdf::Mesh&>(g);
+          Mesh mesh;
+          mesh.uri = m.filename;
+          mesh.scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
+          if (!mesh.scale.allFinite() || mesh.scale.cwiseAbs().minCoeff() <= 0)
+            throw InputError(at + ": link '" + ul->name + "': mesh scale must be non-zero");
+          try {
+            mesh.path = resolver.resolve(m.filename, urdf_path);
+            mesh.data = meshes.get(mesh.path, mesh.scale);
+          } catch (const InputError& e) {
+            throw InputError(at + ": link '" + ul->name + "': " + e.what());
+          }
+          element.shape = std::move(mesh);
+          break;
+        }
+        default: throw InputError(at + ": link '" + ul->name + "': unsupported geometry type");
+      }
+      model.links[l].collision.push_back(static_cast<int>(model.collision.size()));
+      model.collision.push_back(std::move(element));
+    }
+  }
+  compute_support(model);
+  return model;
+}
+
+}  // namespace hycol

@@ -1,0 +1,52 @@
+#include "cli_common.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "hycol/error.hpp"
+
+namespace hycol::cli {
+
+void add_robot_args(CLI::App& cmd, RobotArgs& args) {
+  cmd.add_option("ROBOT", args.robot, "Robot config (host/robots/NAME/robot.yaml) or URDF file")->required();
+  cmd.add_option("--package-path", args.package_paths,
+                 "NAME=DIR: resolve package://NAME/ URLs in DIR (repeatable; before the config and ROS_PACKAGE_PATH)")
+      ->type_name("NAME=DIR");
+}
+
+Robot load(const RobotArgs& args) {
+  LoadOptions options;
+  options.package_paths = args.package_paths;
+  return load_robot(args.robot, options);
+}
+
+std::vector<double> parse_vector(const std::string& text, std::size_t expected, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(item, &used);
+      while (used < item.size() && item[used] == ' ') ++used;
+      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
+      values.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError(option + ": '" + item + "' is not a finite number");
+    }
+  }
+  if (values.size() != expected)
+    throw InputError(option + ": expected " + std::to_string(expected) + " comma-separated values, got " +
+                     std::to_string(values.size()));
+  return values;
+}
+
+std::string fmt(double value, int precision) {
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
+  return buffer;
+}
+
+}  // namespace hycol::cli

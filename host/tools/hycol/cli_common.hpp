@@ -1,0 +1,30 @@
+// Pieces shared by the hycol subcommands.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hycol/robot_config.hpp"
+
+namespace hycol::cli {
+
+// What every subcommand that reads a robot accepts.
+struct RobotArgs {
+  std::string robot;
+  std::vector<std::string> package_paths;
+};
+
+void add_robot_args(CLI::App& cmd, RobotArgs& args);
+Robot load(const RobotArgs& args);
+
+// "v1,v2,...": exactly `expected` finite numbers; InputError naming `option` otherwise.
+std::vector<double> parse_vector(const std::string& text, std::size_t expected, const std::string& option);
+
+// Short decimal for tables; JSON gets full precision from nlohmann.
+std::string fmt(double value, int precision = 6);
+
+using Command = std::function<int()>;
+
+}  // namespace hycol::cli
