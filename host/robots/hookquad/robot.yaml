@@ -1,0 +1,8 @@
+# hookquad: hycol's bundled quadruped (primitives only, no external files).
+# The default robot of ./run demo.
+name: hookquad
+urdf: hookquad.urdf
+joints: [FL_HAA, FL_HFE, FL_KFE, FR_HAA, FR_HFE, FR_KFE,
+         HL_HAA, HL_HFE, HL_KFE, HR_HAA, HR_HFE, HR_KFE]
+sampling_range:
+  default: [-pi, pi]
