@@ -1,0 +1,89 @@
+// FCL on the Solo-12 meshes: base (5,472 triangles) vs FL upper leg (3,114),
+// OBBRSS BVHs, over a fixed set of random configurations (the mix of free and
+// colliding ones that sampling and triage will see).
+#include <benchmark/benchmark.h>
+
+#include "bench_robots.hpp"
+#include "hycol/collision_scene.hpp"
+
+namespace {
+
+struct Scene {
+  const hycol::Robot* robot = nullptr;
+  std::unique_ptr<hycol::CollisionModel> cmodel;
+  std::vector<hycol::CollisionData> placed;  // one per configuration, already updated
+  std::vector<bool> colliding;
+  int a = -1, b = -1;
+};
+
+// Configurations are placed beforehand so that only FCL is timed.
+const Scene* solo12_shoulder(std::string* error) {
+  static Scene scene;
+  static bool built = false;
+  if (!built) {
+    built = true;
+    scene.robot = hycol::bench::solo12(error);
+    if (!scene.robot) return nullptr;
+    const hycol::Model& m = scene.robot->model;
+    scene.cmodel = std::make_unique<hycol::CollisionModel>(m);
+    scene.a = m.link_index("base_link");
+    scene.b = m.link_index("FL_UPPER_LEG");
+    hycol::Data data(m);
+    for (const auto& q : hycol::bench::random_configurations(m, 256, 3)) {
+      hycol::forward_kinematics(m, data, q);
+      hycol::CollisionData c(*scene.cmodel);
+      c.update(data);
+      scene.colliding.push_back(hycol::collide(*scene.cmodel, c, scene.a, scene.b));
+      scene.placed.push_back(std::move(c));
+    }
+  }
+  if (!scene.robot) return nullptr;
+  return &scene;
+}
+
+// which: 0 all configurations, 1 free only, 2 colliding only.
+std::vector<std::size_t> pick(const Scene& s, int which) {
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < s.placed.size(); ++i)
+    if (which == 0 || (which == 1) == !s.colliding[i]) idx.push_back(i);
+  return idx;
+}
+
+void fcl_collide(benchmark::State& state, int which) {
+  std::string error;
+  const Scene* s = solo12_shoulder(&error);
+  if (!s) return state.SkipWithError(error.c_str());
+  auto& scene = const_cast<Scene&>(*s);
+  const auto idx = pick(scene, which);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const bool hit = hycol::collide(*scene.cmodel, scene.placed[idx[i++ % idx.size()]], scene.a, scene.b);
+    benchmark::DoNotOptimize(hit);
+  }
+  state.counters["configs"] = static_cast<double>(idx.size());
+}
+
+void fcl_distance(benchmark::State& state, int which) {
+  std::string error;
+  const Scene* s = solo12_shoulder(&error);
+  if (!s) return state.SkipWithError(error.c_str());
+  auto& scene = const_cast<Scene&>(*s);
+  const auto idx = pick(scene, which);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto d = hycol::distance(*scene.cmodel, scene.placed[idx[i++ % idx.size()]], scene.a, scene.b);
+    benchmark::DoNotOptimize(d.distance);
+  }
+  state.counters["configs"] = static_cast<double>(idx.size());
+}
+
+BENCHMARK_CAPTURE(fcl_collide, all, 0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fcl_collide, free, 1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fcl_collide, colliding, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fcl_distance, all, 0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fcl_distance, free, 1)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fcl_distance, colliding, 2)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
