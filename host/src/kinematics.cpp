@@ -1,6 +1,7 @@
 #include "hycol/kinematics.hpp"
 
 #include <cassert>
+#include <cmath>
 
 namespace hycol {
 
@@ -9,32 +10,56 @@ Data::Data(const Model& model)
       joint_axis(model.joints.size(), Eigen::Vector3d::Zero()),
       joint_position(model.joints.size(), Eigen::Vector3d::Zero()) {}
 
+namespace {
+
+// Rotation by angle q about a unit axis; the axis-aligned cases (nearly every
+// robot joint) skip the general Rodrigues formula.
+Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& axis, double q) {
+  const double c = std::cos(q), s = std::sin(q);
+  Eigen::Matrix3d r;
+  if (axis.x() == 1.0) {
+    r << 1, 0, 0, 0, c, -s, 0, s, c;
+  } else if (axis.y() == 1.0) {
+    r << c, 0, s, 0, 1, 0, -s, 0, c;
+  } else if (axis.z() == 1.0) {
+    r << c, -s, 0, s, c, 0, 0, 0, 1;
+  } else {
+    const double v = 1 - c, x = axis.x(), y = axis.y(), z = axis.z();
+    r << c + x * x * v, x * y * v - z * s, x * z * v + y * s,  //
+        y * x * v + z * s, c + y * y * v, y * z * v - x * s,   //
+        z * x * v - y * s, z * y * v + x * s, c + z * z * v;
+  }
+  return r;
+}
+
+}  // namespace
+
 void forward_kinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
   assert(q.size() == model.nq());
   data.link_placement[0].setIdentity();
   // Joints are stored parents first, so one pass suffices.
   for (std::size_t j = 0; j < model.joints.size(); ++j) {
     const Joint& joint = model.joints[j];
-    const auto parent = static_cast<std::size_t>(joint.parent_link);
-    const auto child = static_cast<std::size_t>(joint.child_link);
-    const Eigen::Isometry3d frame = data.link_placement[parent] * joint.origin;
-    data.joint_position[j] = frame.translation();
-    data.joint_axis[j] = frame.linear() * joint.axis;
+    const Eigen::Isometry3d& parent = data.link_placement[static_cast<std::size_t>(joint.parent_link)];
+    Eigen::Isometry3d& child = data.link_placement[static_cast<std::size_t>(joint.child_link)];
+    const Eigen::Vector3d position = parent.translation() + parent.linear() * joint.origin.translation();
+    const Eigen::Matrix3d frame = parent.linear() * joint.origin.linear();
+    data.joint_position[j] = position;
+    data.joint_axis[j] = frame * joint.axis;
     switch (joint.type) {
       case JointType::Revolute:
-      case JointType::Continuous: {
-        Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-        motion.linear() = Eigen::AngleAxisd(q[joint.q_index], joint.axis).toRotationMatrix();
-        data.link_placement[child] = frame * motion;
+      case JointType::Continuous:
+        child.linear() = frame * axis_rotation(joint.axis, q[joint.q_index]);
+        child.translation() = position;
         break;
-      }
-      case JointType::Prismatic: {
-        Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-        motion.translation() = q[joint.q_index] * joint.axis;
-        data.link_placement[child] = frame * motion;
+      case JointType::Prismatic:
+        child.linear() = frame;
+        child.translation() = position + q[joint.q_index] * data.joint_axis[j];
         break;
-      }
-      case JointType::Fixed: data.link_placement[child] = frame; break;
+      case JointType::Fixed:
+        child.linear() = frame;
+        child.translation() = position;
+        break;
     }
   }
 }

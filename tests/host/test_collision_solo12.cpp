@@ -70,6 +70,7 @@ TEST_F(Solo12Collision, DistanceIsConsistentWithCollideAndVertexBounds) {
     }
     ++free;
     ASSERT_GT(d.distance, 0) << "n=" << n;
+    if (free > 12) continue;  // the brute-force checks below are O(vertices^2)
     // Nearest points are in the world frame and realise the distance.
     EXPECT_NEAR((d.point_a - d.point_b).norm(), d.distance, 1e-9);
     // No pair of vertices is closer than the mesh distance, and the closest
@@ -87,7 +88,7 @@ TEST_F(Solo12Collision, DistanceIsConsistentWithCollideAndVertexBounds) {
     EXPECT_LT(near_a, 0.05);
     EXPECT_LT(near_b, 0.05);
   }
-  EXPECT_GT(free, 5);
+  EXPECT_GT(free, 12);
   EXPECT_GT(colliding, 5);
 }
 

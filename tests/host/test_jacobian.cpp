@@ -23,7 +23,6 @@ double max_jacobian_error(const Model& model, int count, std::uint32_t seed) {
   std::mt19937_64 rng(seed);
   const double h = 1e-6;
   Data data(model), plus(model), minus(model);
-  hycol::Matrix6Xd jac(6, model.nq());
   double worst = 0;
   for (int n = 0; n < count; ++n) {
     Eigen::VectorXd q(model.nq());
@@ -32,21 +31,22 @@ double max_jacobian_error(const Model& model, int count, std::uint32_t seed) {
       q[i] = std::uniform_real_distribution<double>(r.lower, r.upper)(rng);
     }
     hycol::forward_kinematics(model, data, q);
-    for (std::size_t l = 0; l < model.links.size(); ++l) {
-      hycol::frame_jacobian(model, data, static_cast<int>(l), jac);
-      for (int i = 0; i < model.nq(); ++i) {
-        Eigen::VectorXd qp = q, qm = q;
-        qp[i] += h;
-        qm[i] -= h;
-        hycol::forward_kinematics(model, plus, qp);
-        hycol::forward_kinematics(model, minus, qm);
+    std::vector<hycol::Matrix6Xd> jacobians(model.links.size(), hycol::Matrix6Xd(6, model.nq()));
+    for (std::size_t l = 0; l < model.links.size(); ++l) hycol::frame_jacobian(model, data, static_cast<int>(l), jacobians[l]);
+    for (int i = 0; i < model.nq(); ++i) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[i] += h;
+      qm[i] -= h;
+      hycol::forward_kinematics(model, plus, qp);
+      hycol::forward_kinematics(model, minus, qm);
+      for (std::size_t l = 0; l < model.links.size(); ++l) {
         const Eigen::Isometry3d& xp = plus.link_placement[l];
         const Eigen::Isometry3d& xm = minus.link_placement[l];
         const Eigen::Vector3d v = (xp.translation() - xm.translation()) / (2 * h);
         const Eigen::AngleAxisd w(xp.linear() * xm.linear().transpose());
         const Eigen::Vector3d omega = w.axis() * w.angle() / (2 * h);
-        worst = std::max(worst, (jac.col(i).head<3>() - v).cwiseAbs().maxCoeff());
-        worst = std::max(worst, (jac.col(i).tail<3>() - omega).cwiseAbs().maxCoeff());
+        worst = std::max(worst, (jacobians[l].col(i).head<3>() - v).cwiseAbs().maxCoeff());
+        worst = std::max(worst, (jacobians[l].col(i).tail<3>() - omega).cwiseAbs().maxCoeff());
       }
     }
   }
