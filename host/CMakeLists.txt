@@ -18,7 +18,8 @@ add_executable(hycol
   tools/hycol/main.cpp
   tools/hycol/cli_common.cpp
   tools/hycol/cmd_inspect.cpp
-  tools/hycol/cmd_fk.cpp)
+  tools/hycol/cmd_fk.cpp
+  tools/hycol/cmd_collide.cpp)
 target_link_libraries(hycol PRIVATE hycol_host hycol_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(HYCOL_BUILD_BENCHMARKS)

@@ -1,1 +1,28 @@
+# Host test suite, one ctest label per executable (kinematics, model,
+# collision, cli, data). Tests on Solo-12 need ../shared: they skip outside CI
+# when it is missing and fail in CI (CI=true).
+add_library(hycol_test_support STATIC test_support.cpp)
+target_include_directories(hycol_test_support PUBLIC .)
+target_link_libraries(hycol_test_support PUBLIC hycol_host GTest::gtest)
+target_compile_definitions(hycol_test_support PUBLIC
+  HYCOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HYCOL_SHARED_DIR="${HYCOL_SHARED_DIR}"
+  HYCOL_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  HYCOL_CLI_PATH="$<TARGET_FILE:hycol>")
 
+function(hycol_add_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE hycol_test_support hycol_warnings GTest::gtest_main fcl
+    nlohmann_json::nlohmann_json PkgConfig::TINYXML)
+  add_dependencies(${name} hycol)
+  gtest_discover_tests(${name}
+    TEST_PREFIX "${name}."
+    PROPERTIES LABELS ${label}
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+hycol_add_test(test_kinematics kinematics test_kinematics_solo12.cpp test_jacobian.cpp)
+hycol_add_test(test_model model test_meshes.cpp test_robot_config.cpp test_resource_resolver.cpp)
+hycol_add_test(test_collision collision test_fcl_primitives.cpp test_collision_solo12.cpp)
+hycol_add_test(test_cli cli test_cli_errors.cpp test_cli_fk.cpp test_cli_collide.cpp)
+hycol_add_test(test_shared_data data test_shared_data.cpp)

@@ -9,6 +9,7 @@
 namespace hycol::cli {
 Command register_inspect(CLI::App& app);
 Command register_fk(CLI::App& app);
+Command register_collide(CLI::App& app);
 }  // namespace hycol::cli
 
 int main(int argc, char** argv) {
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   };
   add(&register_inspect);
   add(&register_fk);
+  add(&register_collide);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
