@@ -4,11 +4,13 @@
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/AABB.h>
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <algorithm>
 #include <limits>
 #include <map>
 
@@ -92,17 +94,45 @@ PairDistance distance(const CollisionModel& cmodel, CollisionData& cdata, int li
     throw RuntimeFailure("distance: link '" + model.links[static_cast<std::size_t>(ca.empty() ? link_a : link_b)].name +
                          "' has no collision geometry");
   PairDistance best{std::numeric_limits<double>::infinity(), {}, {}, -1, -1};
+  // Unsigned distance: FCL 0.7 solves sphere-sphere, sphere-box and
+  // sphere-cylinder exactly on that path, and returns -1 for penetrating
+  // primitives (0 for meshes). Its signed path is libccd GJK/EPA for every
+  // primitive pair: nearest points off by ~1e-4 m, and touching shapes trip an
+  // assertion that Debian's libfcl keeps (abort) or loop. Penetration depth is
+  // therefore taken from collide() contacts, as FCL itself does for meshes.
   fcl::DistanceRequestd request;
   request.enable_nearest_points = true;
-  request.enable_signed_distance = true;
+  fcl::CollisionRequestd contact_request(8, true);
   for (int ea : ca) {
     for (int eb : cb) {
+      const auto* oa = &cdata.object(static_cast<std::size_t>(ea));
+      const auto* ob = &cdata.object(static_cast<std::size_t>(eb));
       fcl::DistanceResultd result;
-      fcl::distance(&cdata.object(static_cast<std::size_t>(ea)), &cdata.object(static_cast<std::size_t>(eb)), request,
-                    result);
-      if (result.min_distance < best.distance) {
-        best = {result.min_distance, result.nearest_points[0], result.nearest_points[1], ea, eb};
+      fcl::distance(oa, ob, request, result);
+      PairDistance pair{result.min_distance, result.nearest_points[0], result.nearest_points[1], ea, eb};
+      if (pair.distance < 0) {
+        fcl::CollisionResultd contacts;
+        fcl::collide(oa, ob, contact_request, contacts);
+        double deepest = 0;
+        bool found = false;
+        for (std::size_t i = 0; i < contacts.numContacts(); ++i) {
+          const fcl::Contactd& c = contacts.getContact(i);
+          if (!found || c.penetration_depth > deepest) {
+            found = true;
+            deepest = std::max(0.0, c.penetration_depth);
+            pair.point_a = pair.point_b = c.pos;
+          }
+        }
+        if (!found) {
+          // Touching within FCL's tolerances: distance 0, in the middle of the
+          // overlap of the bounding boxes.
+          fcl::AABBd overlap;
+          oa->getAABB().overlap(ob->getAABB(), overlap);
+          pair.point_a = pair.point_b = overlap.center();
+        }
+        pair.distance = -deepest;
       }
+      if (pair.distance < best.distance) best = pair;
     }
   }
   return best;

@@ -1,5 +1,6 @@
 #include "hycol/mesh_loader.hpp"
 
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -16,7 +17,11 @@ std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const Eig
   Assimp::Importer importer;
   // Points and lines carry no volume; drop them rather than fail.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // PreTransformVertices bakes the node hierarchy (DAE units, up axis, instancing) into the vertices.
+  // assimp rotates Z_UP COLLADA files into its own Y-up convention. URDF tools
+  // (RViz, MoveIt's geometric_shapes) use the file's axes as they are,
+  // so keep them; the <unit> scale is still applied.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  // PreTransformVertices bakes the node hierarchy (DAE units, instancing) into the vertices.
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
                 aiProcess_PreTransformVertices);

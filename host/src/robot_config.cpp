@@ -31,14 +31,33 @@ class Reader {
     if (!node.IsMap()) fail(node, key, "expected a mapping");
   }
 
+  // Name of a mapping entry: a plain scalar with a value. yaml-cpp marks an
+  // empty value where the next token starts, so that is reported at the key.
+  std::string key(const std::pair<YAML::Node, YAML::Node>& kv, const std::string& where) const {
+    if (!kv.first.IsScalar()) fail(kv.first, where.empty() ? "top level" : where, "expected a name as key");
+    const std::string name = kv.first.Scalar();
+    if (kv.second.IsNull()) fail(kv.first, where.empty() ? name : where + "." + name, "missing value");
+    return name;
+  }
+
   void check_keys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed) const {
+    std::set<std::string> seen;
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = this->key(kv, where);
+      if (!seen.insert(key).second) fail(kv.first, where.empty() ? key : where + "." + key, "key given twice");
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
         fail(kv.first, where.empty() ? key : where + "." + key, "unknown key (expected one of: " + list + ")");
       }
+    }
+  }
+
+  void check_unique(const YAML::Node& node, const std::string& where) const {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string name = key(kv, where);
+      if (!seen.insert(name).second) fail(kv.first, where + "." + name, "key given twice");
     }
   }
 
@@ -118,16 +137,17 @@ RobotConfig load_robot_config(const std::string& path) {
   RobotConfig config;
   config.path = path;
   if (!root.IsMap()) throw InputError(path + ": expected a mapping at the top level");
-  r.check_keys(root, "", {"name", "urdf", "srdf", "package_paths", "joints", "sampling_range", "ignore_pairs"});
   try {
+    r.check_keys(root, "", {"name", "urdf", "srdf", "package_paths", "joints", "sampling_range", "ignore_pairs"});
     if (root["name"]) config.name = r.string(root["name"], "name");
-    if (!root["urdf"]) throw InputError(path + ": urdf: required key is missing");
+    if (!root["urdf"]) r.fail(root, "urdf", "required key is missing");
     config.urdf = r.string(root["urdf"], "urdf");
     if (root["srdf"]) config.srdf = r.string(root["srdf"], "srdf");
     if (const YAML::Node pp = root["package_paths"]) {
       r.expect_map(pp, "package_paths");
+      r.check_unique(pp, "package_paths");
       for (const auto& kv : pp) {
-        const std::string name = kv.first.as<std::string>();
+        const std::string name = r.key(kv, "package_paths");
         config.package_paths.emplace_back(name, r.string(kv.second, "package_paths." + name));
       }
     }
@@ -138,8 +158,9 @@ RobotConfig load_robot_config(const std::string& path) {
     }
     if (const YAML::Node sr = root["sampling_range"]) {
       r.expect_map(sr, "sampling_range");
+      r.check_unique(sr, "sampling_range");
       for (const auto& kv : sr) {
-        const std::string name = kv.first.as<std::string>();
+        const std::string name = r.key(kv, "sampling_range");
         const Interval range = r.interval(kv.second, "sampling_range." + name);
         if (name == "default") {
           config.default_sampling_range = range;

@@ -265,7 +265,10 @@ Model load_urdf(const std::string& urdf_path, const ResourceResolver& resolver, 
             mesh.path = resolver.resolve(m.filename, urdf_path);
             mesh.data = meshes.get(mesh.path, mesh.scale);
           } catch (const InputError& e) {
-            throw InputError(at + ": link '" + ul->name + "': " + e.what());
+            // The resolver names the URDF itself; `at` already does, with the line.
+            std::string what = e.what();
+            if (what.rfind(urdf_path + ": ", 0) == 0) what.erase(0, urdf_path.size() + 2);
+            throw InputError(at + ": link '" + ul->name + "': " + what);
           }
           element.shape = std::move(mesh);
           break;

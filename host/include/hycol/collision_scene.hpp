@@ -51,7 +51,8 @@ class CollisionData {
 
 struct PairDistance {
   // Minimum over the element pairs of the two links. FCL reports 0 (meshes)
-  // or a negative penetration (primitives) when they intersect.
+  // or a negative penetration (primitives) when they intersect; for
+  // primitives both points are then the deepest contact point.
   double distance;
   Eigen::Vector3d point_a;  // nearest point on link a, world frame
   Eigen::Vector3d point_b;  // nearest point on link b, world frame

@@ -11,7 +11,8 @@
 namespace hycol {
 
 // Loads every triangle of every mesh of the file's scene, with the scene's
-// node transforms (DAE units and up axis) applied, then `scale`. Throws
+// node transforms (DAE units) applied, then `scale`. A DAE <up_axis> is
+// ignored, as in RViz: the file's axes are the element frame's axes. Throws
 // InputError naming the file when it is missing, unreadable or has no triangle.
 std::shared_ptr<const TriangleMesh> load_mesh(const std::string& path, const Eigen::Vector3d& scale);
 
