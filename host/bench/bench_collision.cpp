@@ -49,32 +49,29 @@ std::vector<std::size_t> pick(const Scene& s, int which) {
   return idx;
 }
 
-void fcl_collide(benchmark::State& state, int which) {
+// Runs `query` over the chosen configurations, one per iteration.
+template <class Query>
+void run_over_configurations(benchmark::State& state, int which, Query query) {
   std::string error;
   const Scene* s = solo12_shoulder(&error);
   if (!s) return state.SkipWithError(error.c_str());
   auto& scene = const_cast<Scene&>(*s);
   const auto idx = pick(scene, which);
   std::size_t i = 0;
-  for (auto _ : state) {
-    const bool hit = hycol::collide(*scene.cmodel, scene.placed[idx[i++ % idx.size()]], scene.a, scene.b);
-    benchmark::DoNotOptimize(hit);
-  }
+  for (auto _ : state) benchmark::DoNotOptimize(query(scene, scene.placed[idx[i++ % idx.size()]]));
   state.counters["configs"] = static_cast<double>(idx.size());
 }
 
+void fcl_collide(benchmark::State& state, int which) {
+  run_over_configurations(state, which, [](Scene& scene, hycol::CollisionData& placed) {
+    return hycol::collide(*scene.cmodel, placed, scene.a, scene.b);
+  });
+}
+
 void fcl_distance(benchmark::State& state, int which) {
-  std::string error;
-  const Scene* s = solo12_shoulder(&error);
-  if (!s) return state.SkipWithError(error.c_str());
-  auto& scene = const_cast<Scene&>(*s);
-  const auto idx = pick(scene, which);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const auto d = hycol::distance(*scene.cmodel, scene.placed[idx[i++ % idx.size()]], scene.a, scene.b);
-    benchmark::DoNotOptimize(d.distance);
-  }
-  state.counters["configs"] = static_cast<double>(idx.size());
+  run_over_configurations(state, which, [](Scene& scene, hycol::CollisionData& placed) {
+    return hycol::distance(*scene.cmodel, placed, scene.a, scene.b).distance;
+  });
 }
 
 BENCHMARK_CAPTURE(fcl_collide, all, 0)->Unit(benchmark::kMicrosecond);

@@ -21,6 +21,17 @@ Robot load(const RobotArgs& args) {
   return load_robot(args.robot, options);
 }
 
+void add_q_option(CLI::App& cmd, std::string& text) {
+  cmd.add_option("--q", text, "Joint positions in the actuated order (rad, m), comma-separated")
+      ->required()
+      ->type_name("v1,...,vn");
+}
+
+Eigen::VectorXd parse_q(const Model& model, const std::string& text) {
+  const std::vector<double> values = parse_vector(text, static_cast<std::size_t>(model.nq()), "--q");
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), model.nq());
+}
+
 std::vector<double> parse_vector(const std::string& text, std::size_t expected, const std::string& option) {
   std::vector<double> values;
   std::stringstream stream(text);

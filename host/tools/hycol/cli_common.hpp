@@ -19,6 +19,11 @@ struct RobotArgs {
 void add_robot_args(CLI::App& cmd, RobotArgs& args);
 Robot load(const RobotArgs& args);
 
+// The --q option of commands that take one configuration.
+void add_q_option(CLI::App& cmd, std::string& text);
+// Parses --q for `model` (actuated order): exactly nq finite values.
+Eigen::VectorXd parse_q(const Model& model, const std::string& text);
+
 // "v1,v2,...": exactly `expected` finite numbers; InputError naming `option` otherwise.
 std::vector<double> parse_vector(const std::string& text, std::size_t expected, const std::string& option);
 

@@ -22,9 +22,7 @@ Command register_collide(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   add_robot_args(*cmd, args->robot);
-  cmd->add_option("--q", args->q, "Joint positions in the actuated order (rad, m), comma-separated")
-      ->required()
-      ->type_name("v1,...,vn");
+  add_q_option(*cmd, args->q);
   cmd->add_option("--pair", args->pairs,
                   "Link pair A:B to report (repeatable; default: every pair of links with geometry, "
                   "except the config's ignore_pairs)")
@@ -34,7 +32,7 @@ Command register_collide(CLI::App& app) {
   return [args]() {
     const Robot robot = load(args->robot);
     const Model& m = robot.model;
-    const std::vector<double> values = parse_vector(args->q, static_cast<std::size_t>(m.nq()), "--q");
+    const Eigen::VectorXd q = parse_q(m, args->q);
     std::vector<std::pair<int, int>> pairs;
     if (args->pairs.empty()) {
       for (std::size_t a = 0; a < m.links.size(); ++a)
@@ -60,7 +58,7 @@ Command register_collide(CLI::App& app) {
       }
     }
     Data data(m);
-    forward_kinematics(m, data, Eigen::Map<const Eigen::VectorXd>(values.data(), m.nq()));
+    forward_kinematics(m, data, q);
     const CollisionModel cmodel(m);
     CollisionData cdata(cmodel);
     cdata.update(data);

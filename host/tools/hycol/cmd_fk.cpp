@@ -20,10 +20,7 @@ Command register_fk(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   add_robot_args(*cmd, args->robot);
-  cmd->add_option("--q", args->q, "Joint positions in the actuated order (rad, m), comma-separated")
-      ->required()
-      ->type_name("v1,...,vn")
-      ->allow_extra_args(false);
+  add_q_option(*cmd, args->q);
   cmd->add_option("--frame", args->frames, "Link frame to report (repeatable; default: every link)")
       ->type_name("NAME");
   cmd->add_flag("--jacobian", args->jacobian, "Also report the 6 x n frame Jacobian (linear rows first, world frame)");
@@ -31,8 +28,7 @@ Command register_fk(CLI::App& app) {
   return [args]() {
     const Robot robot = load(args->robot);
     const Model& m = robot.model;
-    const std::vector<double> values = parse_vector(args->q, static_cast<std::size_t>(m.nq()), "--q");
-    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(values.data(), m.nq());
+    const Eigen::VectorXd q = parse_q(m, args->q);
     std::vector<int> frames;
     if (args->frames.empty()) {
       for (std::size_t l = 0; l < m.links.size(); ++l) frames.push_back(static_cast<int>(l));
