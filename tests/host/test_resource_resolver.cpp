@@ -10,6 +10,7 @@
 
 namespace fs = std::filesystem;
 using hycol::InputError;
+using hycol::test::input_error;
 using hycol::ResourceResolver;
 using hycol::test::temp_dir;
 
@@ -17,17 +18,6 @@ namespace {
 
 std::string norm(const fs::path& p) { return p.lexically_normal().string(); }
 
-// The message of the InputError that `f` throws ("" and a failure if none).
-template <class F>
-std::string input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
-}
 
 TEST(ResourceResolver, PackageUrlWithAddPackage) {
   const std::string dir = temp_dir("pkg");

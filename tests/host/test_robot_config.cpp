@@ -12,6 +12,7 @@
 
 namespace fs = std::filesystem;
 using hycol::InputError;
+using hycol::test::input_error;
 using hycol::test::temp_dir;
 using hycol::test::write_file;
 
@@ -64,19 +65,6 @@ hycol::LoadOptions hermetic() {
   return o;
 }
 
-template <class F>
-std::string input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected an InputError, got another exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
-}
 
 // The message names "FILE:LINE: KEY" and contains `fragment`, on one line.
 void expect_error_at(const std::string& what, const std::string& file, int line, const std::string& key,

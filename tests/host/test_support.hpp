@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <exception>
 #include <string>
 #include <vector>
+
+#include "hycol/error.hpp"
 
 namespace hycol::test {
 
@@ -29,6 +32,22 @@ CliResult run_cli(const std::vector<std::string>& args);
 // A fresh empty folder under the test temp dir.
 std::string temp_dir(const std::string& name);
 void write_file(const std::string& path, const std::string& content);
+
+// The message of the InputError that `f` throws ("" and a test failure if it
+// throws nothing or something else).
+template <class F>
+std::string input_error(F&& f) {
+  try {
+    f();
+  } catch (const hycol::InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected an hycol::InputError, got another exception: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << "expected an hycol::InputError";
+  return "";
+}
 
 }  // namespace hycol::test
 
