@@ -157,8 +157,9 @@ Model load_urdf(const std::string& urdf_path, const ResourceResolver& resolver, 
           joint.type = JointType::Fixed;
           joint.origin.setIdentity();
           break;
-        default:
-          throw InputError(at + ": joint '" + uj->name + "': unsupported joint type (planar or unknown)");
+        case urdf::Joint::PLANAR:
+          throw InputError(at + ": joint '" + uj->name + "': planar joints are not supported");
+        default: throw InputError(at + ": joint '" + uj->name + "': unknown joint type");
       }
       if (uj->mimic) throw InputError(at + ": joint '" + uj->name + "': mimic joints are not supported yet");
       if (joint.type != JointType::Fixed) {

@@ -22,7 +22,8 @@ function(hycol_add_test name label)
 endfunction()
 
 hycol_add_test(test_kinematics kinematics test_kinematics_solo12.cpp test_jacobian.cpp)
-hycol_add_test(test_model model test_meshes.cpp test_robot_config.cpp test_resource_resolver.cpp)
+hycol_add_test(test_model model test_meshes.cpp test_robot_config.cpp test_resource_resolver.cpp
+  test_urdf_loader.cpp)
 hycol_add_test(test_collision collision test_fcl_primitives.cpp test_collision_solo12.cpp)
 hycol_add_test(test_cli cli test_cli_errors.cpp test_cli_fk.cpp test_cli_collide.cpp)
 hycol_add_test(test_shared_data data test_shared_data.cpp)
