@@ -29,7 +29,10 @@ const Scene* solo12_shoulder(std::string* error) {
     scene.a = m.link_index("base_link");
     scene.b = m.link_index("FL_UPPER_LEG");
     hycol::Data data(m);
-    for (const auto& q : hycol::bench::random_configurations(m, 256, 3)) {
+    // Configuration 0 is the standing pose q = 0; the others are random.
+    auto configurations = hycol::bench::random_configurations(m, 256, 3);
+    configurations.insert(configurations.begin(), Eigen::VectorXd::Zero(m.nq()));
+    for (const auto& q : configurations) {
       hycol::forward_kinematics(m, data, q);
       hycol::CollisionData c(*scene.cmodel);
       c.update(data);
@@ -41,10 +44,11 @@ const Scene* solo12_shoulder(std::string* error) {
   return &scene;
 }
 
-// which: 0 all configurations, 1 free only, 2 colliding only.
+// which: 0 all random configurations, 1 free only, 2 colliding only, 3 standing (q = 0).
 std::vector<std::size_t> pick(const Scene& s, int which) {
+  if (which == 3) return {0};
   std::vector<std::size_t> idx;
-  for (std::size_t i = 0; i < s.placed.size(); ++i)
+  for (std::size_t i = 1; i < s.placed.size(); ++i)
     if (which == 0 || (which == 1) == !s.colliding[i]) idx.push_back(i);
   return idx;
 }
@@ -77,10 +81,13 @@ void fcl_distance(benchmark::State& state, int which) {
 BENCHMARK_CAPTURE(fcl_collide, all, 0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(fcl_collide, free, 1)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(fcl_collide, colliding, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fcl_collide, standing, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(fcl_distance, all, 0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(fcl_distance, free, 1)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(fcl_distance, colliding, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fcl_distance, standing, 3)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
 BENCHMARK_MAIN();
+
