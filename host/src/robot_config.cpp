@@ -215,16 +215,13 @@ Robot load_robot(const std::string& path, const LoadOptions& options) {
   if (options.use_ros_package_path) {
     if (const char* env = std::getenv("ROS_PACKAGE_PATH")) resolver.add_search_path_list(env, "ROS_PACKAGE_PATH");
   }
-  const std::string referrer = robot.config.path.empty() ? fs::absolute(path).string() : fs::absolute(path).string();
   if (robot.config.path.empty()) {
     robot.urdf_path = fs::absolute(path).lexically_normal().string();
   } else {
-    try {
-      robot.urdf_path = resolver.resolve(robot.config.urdf, referrer);
-      if (!robot.config.srdf.empty()) robot.srdf_path = resolver.resolve(robot.config.srdf, referrer);
-    } catch (const InputError& e) {
-      throw InputError(std::string(e.what()));
-    }
+    // The config's urdf/srdf are relative to the config file.
+    const std::string referrer = fs::absolute(path).string();
+    robot.urdf_path = resolver.resolve(robot.config.urdf, referrer);
+    if (!robot.config.srdf.empty()) robot.srdf_path = resolver.resolve(robot.config.srdf, referrer);
   }
   std::error_code ec;
   if (!fs::is_regular_file(robot.urdf_path, ec))
