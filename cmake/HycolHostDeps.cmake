@@ -8,6 +8,8 @@ find_package(assimp REQUIRED)                        # libassimp-dev
 find_package(yaml-cpp REQUIRED)                      # libyaml-cpp-dev
 find_package(nlohmann_json 3.10 REQUIRED)            # nlohmann-json3-dev
 find_package(CLI11 REQUIRED)                         # libcli11-dev
+find_package(NLopt 2.7 REQUIRED)                     # libnlopt-cxx-dev (capsule fitting)
+find_package(Qhull REQUIRED)                         # libqhull-dev (convex hull volumes)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)      # liburdfdom-dev
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)      # libtinyxml-dev (URDF/SRDF XML)
 find_package(Threads REQUIRED)

@@ -7,11 +7,15 @@ add_library(hycol_host
   src/mesh_loader.cpp
   src/urdf_loader.cpp
   src/robot_config.cpp
-  src/collision_scene.cpp)
+  src/collision_scene.cpp
+  src/bodies.cpp
+  src/capsule_distance.cpp
+  src/capsule_jacobian.cpp
+  src/capsule_fit.cpp)
 target_include_directories(hycol_host PUBLIC include)
 target_link_libraries(hycol_host
   PUBLIC Eigen3::Eigen fcl hycol_sanitizers
-  PRIVATE hycol_warnings assimp::assimp yaml-cpp PkgConfig::URDFDOM PkgConfig::TINYXML)
+  PRIVATE hycol_warnings NLopt::nlopt Qhull::qhull_r assimp::assimp yaml-cpp PkgConfig::URDFDOM PkgConfig::TINYXML)
 target_compile_definitions(hycol_host PUBLIC HYCOL_VERSION="${PROJECT_VERSION}")
 
 add_executable(hycol
@@ -19,7 +23,9 @@ add_executable(hycol
   tools/hycol/cli_common.cpp
   tools/hycol/cmd_inspect.cpp
   tools/hycol/cmd_fk.cpp
-  tools/hycol/cmd_collide.cpp)
+  tools/hycol/cmd_collide.cpp
+  tools/hycol/cmd_capsules.cpp
+  tools/hycol/cmd_pairs.cpp)
 target_link_libraries(hycol PRIVATE hycol_host hycol_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(HYCOL_BUILD_BENCHMARKS)

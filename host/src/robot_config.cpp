@@ -111,6 +111,34 @@ class Reader {
     fail(node, key, "expected a number or a multiple of pi, got '" + text + "'");
   }
 
+  Eigen::Vector3d vector3(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsSequence() || node.size() != 3) fail(node, key, "expected [x, y, z]");
+    return {number(node[0], key), number(node[1], key), number(node[2], key)};
+  }
+
+  // {LINK: {a: [x, y, z], b: [x, y, z], radius: r}, ...}
+  std::map<std::string, RobotConfig::PinnedCapsule> capsules(const YAML::Node& node, const std::string& key) const {
+    expect_map(node, key);
+    check_unique(node, key);
+    std::map<std::string, RobotConfig::PinnedCapsule> out;
+    for (const auto& kv : node) {
+      const std::string link = this->key(kv, key);
+      const std::string at = key + "." + link;
+      expect_map(kv.second, at);
+      check_keys(kv.second, at, {"a", "b", "radius"});
+      for (const char* required : {"a", "b", "radius"})
+        if (!kv.second[required]) fail(kv.second, at + "." + required, "required key is missing");
+      RobotConfig::PinnedCapsule c;
+      c.capsule.a = vector3(kv.second["a"], at + ".a");
+      c.capsule.b = vector3(kv.second["b"], at + ".b");
+      c.capsule.radius = number(kv.second["radius"], at + ".radius");
+      if (!(c.capsule.radius > 0)) fail(kv.second["radius"], at + ".radius", "must be positive");
+      c.line = line(kv.first);
+      out[link] = c;
+    }
+    return out;
+  }
+
   Interval interval(const YAML::Node& node, const std::string& key) const {
     if (!node.IsSequence() || node.size() != 2) fail(node, key, "expected [lower, upper]");
     Interval r{number(node[0], key), number(node[1], key)};
@@ -138,7 +166,8 @@ RobotConfig load_robot_config(const std::string& path) {
   config.path = path;
   if (!root.IsMap()) throw InputError(path + ": expected a mapping at the top level");
   try {
-    r.check_keys(root, "", {"name", "urdf", "srdf", "package_paths", "joints", "sampling_range", "ignore_pairs"});
+    r.check_keys(root, "", {"name", "urdf", "srdf", "package_paths", "joints", "sampling_range", "ignore_pairs",
+                            "capsules", "reference_capsules"});
     if (root["name"]) config.name = r.string(root["name"], "name");
     if (!root["urdf"]) r.fail(root, "urdf", "required key is missing");
     config.urdf = r.string(root["urdf"], "urdf");
@@ -170,6 +199,8 @@ RobotConfig load_robot_config(const std::string& path) {
         }
       }
     }
+    if (const YAML::Node c = root["capsules"]) config.capsules = r.capsules(c, "capsules");
+    if (const YAML::Node c = root["reference_capsules"]) config.reference_capsules = r.capsules(c, "reference_capsules");
     if (const YAML::Node ip = root["ignore_pairs"]) {
       if (!ip.IsSequence()) r.fail(ip, "ignore_pairs", "expected a list of [link, link] pairs");
       for (const auto& pair : ip) {
@@ -246,6 +277,17 @@ Robot load_robot(const std::string& path, const LoadOptions& options) {
     if (j < 0 || !model.joints[static_cast<std::size_t>(j)].actuated())
       throw InputError(path + ":" + std::to_string(robot.config.sampling_range_line[name]) + ": sampling_range." + name +
                        ": not an actuated joint");
+  }
+  for (const auto* table : {&robot.config.capsules, &robot.config.reference_capsules}) {
+    for (const auto& [link, pinned] : *table) {
+      const std::string key = table == &robot.config.capsules ? "capsules." : "reference_capsules.";
+      const int l = model.link_index(link);
+      if (l < 0) throw InputError(path + ":" + std::to_string(pinned.line) + ": " + key + link + ": unknown link");
+      const int parent = model.links[static_cast<std::size_t>(l)].parent_joint;
+      if (parent >= 0 && !model.joints[static_cast<std::size_t>(parent)].actuated())
+        throw InputError(path + ":" + std::to_string(pinned.line) + ": " + key + link +
+                         ": link is fixed to its parent; give the capsule of the body it belongs to");
+    }
   }
   for (std::size_t i = 0; i < robot.config.ignore_pairs.size(); ++i) {
     const auto& [a, b] = robot.config.ignore_pairs[i];

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "hycol/capsule.hpp"
 #include "hycol/model.hpp"
 #include "hycol/resource_resolver.hpp"
 
@@ -29,6 +30,15 @@ struct RobotConfig {
   std::map<std::string, int> sampling_range_line;
   std::vector<std::pair<std::string, std::string>> ignore_pairs;
   std::vector<int> ignore_pairs_line;
+  // Body name (root link) -> capsule in that link's frame.
+  struct PinnedCapsule {
+    Capsule<double> capsule;
+    int line = 0;
+  };
+  // `capsules`: used instead of fitting. `reference_capsules`: only compared
+  // with the fitted ones in reports (e.g. Solo-12's published capsules).
+  std::map<std::string, PinnedCapsule> capsules;
+  std::map<std::string, PinnedCapsule> reference_capsules;
 };
 
 RobotConfig load_robot_config(const std::string& path);

@@ -10,6 +10,8 @@ namespace hycol::cli {
 Command register_inspect(CLI::App& app);
 Command register_fk(CLI::App& app);
 Command register_collide(CLI::App& app);
+Command register_capsules(CLI::App& app);
+Command register_pairs(CLI::App& app);
 }  // namespace hycol::cli
 
 int main(int argc, char** argv) {
@@ -26,6 +28,8 @@ int main(int argc, char** argv) {
   add(&register_inspect);
   add(&register_fk);
   add(&register_collide);
+  add(&register_capsules);
+  add(&register_pairs);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,60 @@
+// Conservative capsules for collision bodies: least-volume capsule containing
+// every point of the body's collision geometry.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hycol/bodies.hpp"
+#include "hycol/capsule.hpp"
+#include "hycol/robot_config.hpp"
+
+namespace hycol {
+
+// A ball in the body frame. The union of a body's balls covers its geometry:
+// mesh vertices and box corners are balls of radius 0 (the capsule is convex,
+// so containing them contains their hull), a sphere is its own ball, a
+// cylinder's rims are sampled with balls that close the gaps between samples.
+struct BodyPoint {
+  Eigen::Vector3d p;
+  double radius = 0;
+};
+
+std::vector<BodyPoint> body_points(const Model& model, const Body& body);
+
+// max over the balls of (distance of the centre to the segment + ball radius - capsule radius);
+// <= 0 means the capsule contains the geometry.
+double containment_excess(const Capsule<double>& capsule, const std::vector<BodyPoint>& points);
+
+double capsule_volume(const Capsule<double>& capsule);
+
+struct CapsuleFitOptions {
+  double tolerance = 1e-9;        // containment slack allowed after fitting (m)
+  unsigned max_evaluations = 20000;
+};
+
+struct CapsuleFit {
+  Capsule<double> capsule;
+  bool pinned = false;            // taken from the robot config, not fitted
+  double volume = 0;              // capsule volume (m^3)
+  double hull_volume = 0;         // convex hull volume of the body's geometry (m^3)
+  double excess = 0;              // containment_excess of the capsule (<= 0 when it contains)
+};
+
+// Least-volume capsule containing `points` (NLopt, from a principal-axis
+// start). Throws RuntimeFailure when the result does not contain every point
+// (beyond options.tolerance).
+CapsuleFit fit_capsule(const std::vector<BodyPoint>& points, const CapsuleFitOptions& options = {});
+
+struct RobotCapsules {
+  std::vector<Body> bodies;
+  std::vector<CapsuleFit> fits;   // per body, same order
+};
+
+// Fitted for every body, or taken from the config's `capsules` where pinned
+// (a pinned capsule that does not contain its geometry is an InputError naming
+// the config line, since it would not be conservative).
+RobotCapsules robot_capsules(const Robot& robot, const CapsuleFitOptions& options = {});
+
+}  // namespace hycol
