@@ -11,10 +11,13 @@ add_library(hycol_host
   src/bodies.cpp
   src/capsule_distance.cpp
   src/capsule_jacobian.cpp
-  src/capsule_fit.cpp)
+  src/capsule_fit.cpp
+  src/srdf.cpp
+  src/atomic_file.cpp
+  src/triage.cpp)
 target_include_directories(hycol_host PUBLIC include)
 target_link_libraries(hycol_host
-  PUBLIC Eigen3::Eigen fcl hycol_sanitizers
+  PUBLIC Eigen3::Eigen fcl Threads::Threads hycol_sanitizers
   PRIVATE hycol_warnings NLopt::nlopt Qhull::qhull_r assimp::assimp yaml-cpp PkgConfig::URDFDOM PkgConfig::TINYXML)
 target_compile_definitions(hycol_host PUBLIC HYCOL_VERSION="${PROJECT_VERSION}")
 

@@ -72,11 +72,10 @@ void CollisionData::update(const Data& data) {
   }
 }
 
-bool collide(const CollisionModel& cmodel, CollisionData& cdata, int link_a, int link_b) {
-  const Model& model = cmodel.model();
+bool collide_elements(CollisionData& cdata, const std::vector<int>& elements_a, const std::vector<int>& elements_b) {
   const fcl::CollisionRequestd request;  // one contact is enough for a yes/no
-  for (int ea : model.links[static_cast<std::size_t>(link_a)].collision) {
-    for (int eb : model.links[static_cast<std::size_t>(link_b)].collision) {
+  for (int ea : elements_a) {
+    for (int eb : elements_b) {
       fcl::CollisionResultd result;
       fcl::collide(&cdata.object(static_cast<std::size_t>(ea)), &cdata.object(static_cast<std::size_t>(eb)), request,
                    result);
@@ -86,6 +85,12 @@ bool collide(const CollisionModel& cmodel, CollisionData& cdata, int link_a, int
   return false;
 }
 
+bool collide(const CollisionModel& cmodel, CollisionData& cdata, int link_a, int link_b) {
+  const Model& model = cmodel.model();
+  return collide_elements(cdata, model.links[static_cast<std::size_t>(link_a)].collision,
+                          model.links[static_cast<std::size_t>(link_b)].collision);
+}
+
 PairDistance distance(const CollisionModel& cmodel, CollisionData& cdata, int link_a, int link_b) {
   const Model& model = cmodel.model();
   const auto& ca = model.links[static_cast<std::size_t>(link_a)].collision;
@@ -93,6 +98,10 @@ PairDistance distance(const CollisionModel& cmodel, CollisionData& cdata, int li
   if (ca.empty() || cb.empty())
     throw RuntimeFailure("distance: link '" + model.links[static_cast<std::size_t>(ca.empty() ? link_a : link_b)].name +
                          "' has no collision geometry");
+  return distance_elements(cdata, ca, cb);
+}
+
+PairDistance distance_elements(CollisionData& cdata, const std::vector<int>& ca, const std::vector<int>& cb) {
   PairDistance best{std::numeric_limits<double>::infinity(), {}, {}, -1, -1};
   // Unsigned distance: FCL 0.7 solves sphere-sphere, sphere-box and
   // sphere-cylinder exactly on that path, and returns -1 for penetrating

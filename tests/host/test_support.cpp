@@ -63,6 +63,8 @@ std::string temp_dir(const std::string& name) {
   return dir.string();
 }
 
+std::string read_file(const std::string& path) { return read_all(path); }
+
 void write_file(const std::string& path, const std::string& content) {
   fs::create_directories(fs::path(path).parent_path());
   std::ofstream out(path, std::ios::binary);

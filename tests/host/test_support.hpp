@@ -32,6 +32,7 @@ CliResult run_cli(const std::vector<std::string>& args);
 // A fresh empty folder under the test temp dir.
 std::string temp_dir(const std::string& name);
 void write_file(const std::string& path, const std::string& content);
+std::string read_file(const std::string& path);  // "" when missing
 
 // The message of the InputError that `f` throws ("" and a test failure if it
 // throws nothing or something else).

@@ -44,8 +44,14 @@ struct CapsuleFit {
 
 // Least-volume capsule containing `points` (NLopt, from a principal-axis
 // start). Throws RuntimeFailure when the result does not contain every point
-// (beyond options.tolerance).
+// (beyond options.tolerance). By convention `a` is the end nearer the body
+// frame origin.
 CapsuleFit fit_capsule(const std::vector<BodyPoint>& points, const CapsuleFitOptions& options = {});
+
+// The start of fit_capsule: the axis is the principal axis of the points, the
+// segment the least-volume one on that line, the radius the smallest that
+// contains every point. fit_capsule's volume is never above this one's.
+Capsule<double> principal_axis_capsule(const std::vector<BodyPoint>& points);
 
 struct RobotCapsules {
   std::vector<Body> bodies;

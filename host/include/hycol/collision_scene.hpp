@@ -60,6 +60,13 @@ struct PairDistance {
   int element_b;
 };
 
+// Element-level forms: the minimum / any over every pair (element of `a`,
+// element of `b`). The link forms below use each link's own elements; pair
+// triage uses bodies (links merged over fixed joints, bodies.hpp).
+bool collide_elements(CollisionData& cdata, const std::vector<int>& elements_a, const std::vector<int>& elements_b);
+PairDistance distance_elements(CollisionData& cdata, const std::vector<int>& elements_a,
+                               const std::vector<int>& elements_b);
+
 // Whether any collision element of link a intersects one of link b, at the
 // placements of the last CollisionData::update.
 bool collide(const CollisionModel& cmodel, CollisionData& cdata, int link_a, int link_b);

@@ -12,3 +12,15 @@ joints: [FL_HAA, FL_HFE, FL_KFE, FR_HAA, FR_HFE, FR_KFE,
 # The URDF limits (±10 rad) are placeholders; the paper samples [-pi, pi].
 sampling_range:
   default: [-pi, pi]
+# Solo-12's published capsules, only compared with the fitted ones by
+# `hycol capsules` (not used as collision models). Frames are the link frames
+# of the URDF; FL_LOWER_LEG's body includes FL_FOOT (fixed FL_ANKLE joint).
+reference_capsules:
+  FL_UPPER_LEG: {a: [0, 0.0165, 0], b: [0, 0.0165, -0.158], radius: 0.025}
+  FR_UPPER_LEG: {a: [0, -0.0165, 0], b: [0, -0.0165, -0.158], radius: 0.025}
+  HL_UPPER_LEG: {a: [0, 0.0165, 0], b: [0, 0.0165, -0.158], radius: 0.025}
+  HR_UPPER_LEG: {a: [0, -0.0165, 0], b: [0, -0.0165, -0.158], radius: 0.025}
+  FL_LOWER_LEG: {a: [0, 0.008, 0], b: [0, 0.008, -0.16], radius: 0.015}
+  FR_LOWER_LEG: {a: [0, -0.008, 0], b: [0, -0.008, -0.16], radius: 0.015}
+  HL_LOWER_LEG: {a: [0, 0.008, 0], b: [0, 0.008, -0.16], radius: 0.015}
+  HR_LOWER_LEG: {a: [0, -0.008, 0], b: [0, -0.008, -0.16], radius: 0.015}

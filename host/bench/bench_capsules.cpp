@@ -1,0 +1,194 @@
+// Capsule model (host reference, double) side by side with FCL on the same
+// Solo-12 pairs: FCL fcl::Capsule distance, and FCL mesh distance.
+#include <benchmark/benchmark.h>
+
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "bench_robots.hpp"
+#include "hycol/capsule_distance.hpp"
+#include "hycol/capsule_fit.hpp"
+#include "hycol/capsule_jacobian.hpp"
+#include "hycol/collision_scene.hpp"
+#include "hycol/triage.hpp"
+
+namespace {
+
+struct CapsuleScene {
+  const hycol::Robot* robot = nullptr;
+  hycol::RobotCapsules capsules;
+  std::vector<std::pair<int, int>> pairs;  // body indices
+  std::vector<Eigen::VectorXd> configurations;
+  std::unique_ptr<hycol::CollisionModel> cmodel;
+};
+
+// The capsule pairs of Solo-12: from its pairs file when present, else the 24
+// upper/lower leg pairs of different legs.
+const CapsuleScene* solo12(std::string* error) {
+  static CapsuleScene scene;
+  static bool built = false;
+  if (!built) {
+    built = true;
+    scene.robot = hycol::bench::solo12(error);
+    if (!scene.robot) return nullptr;
+    const hycol::Model& m = scene.robot->model;
+    scene.capsules = hycol::robot_capsules(*scene.robot);
+    std::vector<std::string> names;
+    std::ifstream in(std::string(HYCOL_SOURCE_DIR) + "/host/robots/solo12/pairs.json");
+    if (in) {
+      const auto doc = nlohmann::json::parse(in);
+      for (const auto& p : doc["pairs"])
+        if (p["class"] == "capsule") names.push_back(p["name"]);
+    } else {
+      const char* legs[4] = {"FL", "FR", "HL", "HR"};
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+          for (const char* si : {"_UPPER_LEG", "_LOWER_LEG"})
+            for (const char* sj : {"_UPPER_LEG", "_LOWER_LEG"})
+              if (i < j) names.push_back(hycol::pair_name(std::string(legs[i]) + si, std::string(legs[j]) + sj));
+    }
+    for (const std::string& name : names) {
+      const auto bar = name.find('|');
+      const int a = hycol::body_of_link(scene.capsules.bodies, m.link_index(name.substr(0, bar)));
+      const int b = hycol::body_of_link(scene.capsules.bodies, m.link_index(name.substr(bar + 1)));
+      if (a >= 0 && b >= 0) scene.pairs.emplace_back(a, b);
+    }
+    scene.configurations = hycol::bench::random_configurations(m, 256, 5);
+    scene.cmodel = std::make_unique<hycol::CollisionModel>(m);
+  }
+  if (!scene.robot) return nullptr;
+  return &scene;
+}
+
+fcl::Transform3d capsule_frame(const hycol::Capsule<double>& c) {
+  fcl::Transform3d x = fcl::Transform3d::Identity();
+  x.translation() = 0.5 * (c.a + c.b);
+  const Eigen::Vector3d axis = c.b - c.a;
+  if (axis.norm() > 0) x.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+  return x;
+}
+
+void one_pair_distance_and_jacobian(benchmark::State& state) {
+  std::string error;
+  const CapsuleScene* s = solo12(&error);
+  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const hycol::Model& m = s->robot->model;
+  hycol::Data data(m);
+  hycol::forward_kinematics(m, data, s->configurations[0]);
+  const auto [a, b] = s->pairs[0];
+  const int la = s->capsules.bodies[static_cast<std::size_t>(a)].link, lb = s->capsules.bodies[static_cast<std::size_t>(b)].link;
+  Eigen::RowVectorXd row(m.nq());
+  for (auto _ : state) {
+    const auto ca = hycol::place(s->capsules.fits[static_cast<std::size_t>(a)].capsule, data.link_placement[static_cast<std::size_t>(la)]);
+    const auto cb = hycol::place(s->capsules.fits[static_cast<std::size_t>(b)].capsule, data.link_placement[static_cast<std::size_t>(lb)]);
+    const auto d = hycol::capsule_distance(ca, cb);
+    hycol::capsule_distance_jacobian(m, data, la, lb, d, row);
+    benchmark::DoNotOptimize(row.data());
+  }
+}
+
+void one_pair_distance_only(benchmark::State& state) {
+  std::string error;
+  const CapsuleScene* s = solo12(&error);
+  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const hycol::Model& m = s->robot->model;
+  hycol::Data data(m);
+  hycol::forward_kinematics(m, data, s->configurations[0]);
+  const auto [a, b] = s->pairs[0];
+  const auto ca = hycol::place(s->capsules.fits[static_cast<std::size_t>(a)].capsule,
+                               data.link_placement[static_cast<std::size_t>(s->capsules.bodies[static_cast<std::size_t>(a)].link)]);
+  const auto cb = hycol::place(s->capsules.fits[static_cast<std::size_t>(b)].capsule,
+                               data.link_placement[static_cast<std::size_t>(s->capsules.bodies[static_cast<std::size_t>(b)].link)]);
+  for (auto _ : state) benchmark::DoNotOptimize(hycol::capsule_distance(ca, cb).distance);
+}
+
+// FK + every capsule pair: distance, witness points and Jacobian row.
+void all_pairs_with_fk(benchmark::State& state) {
+  std::string error;
+  const CapsuleScene* s = solo12(&error);
+  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const hycol::Model& m = s->robot->model;
+  hycol::Data data(m);
+  Eigen::RowVectorXd row(m.nq());
+  std::vector<hycol::Capsule<double>> placed(s->capsules.bodies.size());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
+    for (std::size_t b = 0; b < placed.size(); ++b)
+      placed[b] = hycol::place(s->capsules.fits[b].capsule, data.link_placement[static_cast<std::size_t>(s->capsules.bodies[b].link)]);
+    for (const auto& [a, b] : s->pairs) {
+      const auto d = hycol::capsule_distance(placed[static_cast<std::size_t>(a)], placed[static_cast<std::size_t>(b)]);
+      hycol::capsule_distance_jacobian(m, data, s->capsules.bodies[static_cast<std::size_t>(a)].link,
+                                       s->capsules.bodies[static_cast<std::size_t>(b)].link, d, row);
+      benchmark::DoNotOptimize(row.data());
+    }
+  }
+  state.counters["pairs"] = static_cast<double>(s->pairs.size());
+}
+
+// FK + FCL fcl::Capsule distance (with nearest points) for the same pairs.
+void all_pairs_fcl_capsule(benchmark::State& state) {
+  std::string error;
+  const CapsuleScene* s = solo12(&error);
+  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const hycol::Model& m = s->robot->model;
+  hycol::Data data(m);
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  std::vector<fcl::Transform3d> local;
+  for (const auto& fit : s->capsules.fits) {
+    const double length = (fit.capsule.b - fit.capsule.a).norm();
+    objects.push_back(std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Capsuled>(fit.capsule.radius, length)));
+    local.push_back(capsule_frame(fit.capsule));
+  }
+  fcl::DistanceRequestd request;
+  request.enable_nearest_points = true;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
+    for (std::size_t b = 0; b < objects.size(); ++b) {
+      objects[b]->setTransform(data.link_placement[static_cast<std::size_t>(s->capsules.bodies[b].link)] * local[b]);
+      objects[b]->computeAABB();
+    }
+    for (const auto& [a, b] : s->pairs) {
+      fcl::DistanceResultd result;
+      fcl::distance(objects[static_cast<std::size_t>(a)].get(), objects[static_cast<std::size_t>(b)].get(), request, result);
+      benchmark::DoNotOptimize(result.min_distance);
+    }
+  }
+  state.counters["pairs"] = static_cast<double>(s->pairs.size());
+}
+
+// FK + FCL mesh distance (OBBRSS, nearest points) for the same pairs.
+void all_pairs_fcl_mesh(benchmark::State& state) {
+  std::string error;
+  const CapsuleScene* s = solo12(&error);
+  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const hycol::Model& m = s->robot->model;
+  hycol::Data data(m);
+  hycol::CollisionData cdata(*s->cmodel);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
+    cdata.update(data);
+    for (const auto& [a, b] : s->pairs) {
+      const auto d = hycol::distance_elements(cdata, s->capsules.bodies[static_cast<std::size_t>(a)].elements,
+                                              s->capsules.bodies[static_cast<std::size_t>(b)].elements);
+      benchmark::DoNotOptimize(d.distance);
+    }
+  }
+  state.counters["pairs"] = static_cast<double>(s->pairs.size());
+}
+
+BENCHMARK(one_pair_distance_only);
+BENCHMARK(one_pair_distance_and_jacobian);
+BENCHMARK(all_pairs_with_fk)->Unit(benchmark::kMicrosecond);
+BENCHMARK(all_pairs_fcl_capsule)->Unit(benchmark::kMicrosecond);
+BENCHMARK(all_pairs_fcl_mesh)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
