@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <functional>
 #include <random>
 #include <thread>
 
@@ -201,10 +202,17 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
   std::mutex failure_mutex;
   std::string failure;
 
-  auto worker = [&]() {
+  unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::uint64_t>(threads, chunks));
+  // Every CollisionData is built here, before any thread runs: FCL's
+  // CollisionObject constructor recomputes the shared geometry's local AABB,
+  // which would race with the other threads' placements.
+  std::vector<CollisionData> cdatas;
+  for (unsigned i = 0; i < threads; ++i) cdatas.emplace_back(cmodel);
+
+  auto worker = [&](CollisionData& cdata) {
     try {
       Data data(model);
-      CollisionData cdata(cmodel);
       Eigen::VectorXd q(model.nq());
       std::vector<fcl::AABBd> boxes(bodies.size());
       std::vector<Capsule<double>> placed(bodies.size());
@@ -265,13 +273,11 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
       next = chunks;
     }
   };
-  unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::uint64_t>(threads, chunks));
   std::atomic<unsigned> running{threads};
   std::vector<std::thread> pool;
   for (unsigned i = 0; i < threads; ++i)
-    pool.emplace_back([&]() {
-      worker();
+    pool.emplace_back([&, i]() {
+      worker(cdatas[i]);
       --running;
     });
   while (running > 0) {
@@ -327,10 +333,9 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
   const std::size_t k = distance_configurations.size();
   std::vector<double> exact(candidates.size() * k, 0.0);
   std::atomic<std::size_t> next_sample{0};
-  auto distance_worker = [&]() {
+  auto distance_worker = [&](CollisionData& cdata) {
     try {
       Data data(model);
-      CollisionData cdata(cmodel);
       for (std::size_t s = next_sample++; s < k; s = next_sample++) {
         forward_kinematics(model, data, distance_configurations[s]);
         cdata.update(data);
@@ -351,7 +356,7 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
   };
   if (!candidates.empty() && k > 0) {
     std::vector<std::thread> distance_pool;
-    for (unsigned i = 0; i < threads; ++i) distance_pool.emplace_back(distance_worker);
+    for (unsigned i = 0; i < threads; ++i) distance_pool.emplace_back(distance_worker, std::ref(cdatas[i]));
     for (auto& t : distance_pool) t.join();
     if (!failure.empty()) throw RuntimeFailure("triage: " + failure);
   }

@@ -161,3 +161,26 @@ TEST(CliPairs, BadSamplesIsUsageError) {
 }
 
 }  // namespace
+
+namespace {
+
+// The committed pairs files are what the later stages read: they must be what
+// the current code produces from the current inputs (same bytes).
+void expect_pairs_file_fresh(const std::string& config, const std::string& committed) {
+  const std::string dir = hycol::test::temp_dir("fresh");
+  const auto r = hycol::test::run_cli({"pairs", config, "--output", dir + "/pairs.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(hycol::test::read_file(dir + "/pairs.json"), hycol::test::read_file(committed))
+      << committed << " is stale: regenerate it with hycol pairs " << config;
+}
+
+TEST(PairsFile, BundledRobotPairsFileIsFresh) {
+  expect_pairs_file_fresh(hycol::test::bundled_config(), hycol::test::source_path("host/robots/hookquad/pairs.json"));
+}
+
+TEST(PairsFile, Solo12PairsFileIsFresh) {
+  HYCOL_REQUIRE_SHARED();
+  expect_pairs_file_fresh(hycol::test::solo12_config(), hycol::test::source_path("host/robots/solo12/pairs.json"));
+}
+
+}  // namespace

@@ -33,6 +33,9 @@ class CollisionModel {
   std::vector<std::shared_ptr<fcl::CollisionGeometry<double>>> geometries_;
 };
 
+// Build every CollisionData before other threads use the CollisionModel: FCL's
+// CollisionObject constructor recomputes the shared geometry's local bounding
+// box (a write), which races with placements running in other threads.
 class CollisionData {
  public:
   explicit CollisionData(const CollisionModel& cmodel);
