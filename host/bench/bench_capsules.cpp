@@ -21,7 +21,8 @@ namespace {
 struct CapsuleScene {
   const hycol::Robot* robot = nullptr;
   hycol::RobotCapsules capsules;
-  std::vector<std::pair<int, int>> pairs;  // body indices
+  std::vector<std::pair<int, int>> pairs;       // body indices: every capsule-class pair
+  std::vector<std::pair<int, int>> leg_pairs;   // those between upper/lower legs of different legs (the paper's 20)
   std::vector<Eigen::VectorXd> configurations;
   std::unique_ptr<hycol::CollisionModel> cmodel;
 };
@@ -55,7 +56,10 @@ const CapsuleScene* solo12(std::string* error) {
       const auto bar = name.find('|');
       const int a = hycol::body_of_link(scene.capsules.bodies, m.link_index(name.substr(0, bar)));
       const int b = hycol::body_of_link(scene.capsules.bodies, m.link_index(name.substr(bar + 1)));
-      if (a >= 0 && b >= 0) scene.pairs.emplace_back(a, b);
+      if (a < 0 || b < 0) continue;
+      scene.pairs.emplace_back(a, b);
+      const bool legs = name.find("SHOULDER") == std::string::npos && name.find("base_link") == std::string::npos;
+      if (legs) scene.leg_pairs.emplace_back(a, b);
     }
     scene.configurations = hycol::bench::random_configurations(m, 256, 5);
     scene.cmodel = std::make_unique<hycol::CollisionModel>(m);
@@ -107,7 +111,7 @@ void one_pair_distance_only(benchmark::State& state) {
 }
 
 // FK + every capsule pair: distance, witness points and Jacobian row.
-void all_pairs_with_fk(benchmark::State& state) {
+void all_pairs_with_fk(benchmark::State& state, bool legs_only) {
   std::string error;
   const CapsuleScene* s = solo12(&error);
   if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
@@ -120,18 +124,37 @@ void all_pairs_with_fk(benchmark::State& state) {
     hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
     for (std::size_t b = 0; b < placed.size(); ++b)
       placed[b] = hycol::place(s->capsules.fits[b].capsule, data.link_placement[static_cast<std::size_t>(s->capsules.bodies[b].link)]);
-    for (const auto& [a, b] : s->pairs) {
+    for (const auto& [a, b] : legs_only ? s->leg_pairs : s->pairs) {
       const auto d = hycol::capsule_distance(placed[static_cast<std::size_t>(a)], placed[static_cast<std::size_t>(b)]);
       hycol::capsule_distance_jacobian(m, data, s->capsules.bodies[static_cast<std::size_t>(a)].link,
                                        s->capsules.bodies[static_cast<std::size_t>(b)].link, d, row);
       benchmark::DoNotOptimize(row.data());
     }
   }
-  state.counters["pairs"] = static_cast<double>(s->pairs.size());
+  state.counters["pairs"] = static_cast<double>((legs_only ? s->leg_pairs : s->pairs).size());
+}
+
+// FK + every capsule pair: distance and witness points only (what FCL computes).
+void all_pairs_distance_only_with_fk(benchmark::State& state, bool legs_only) {
+  std::string error;
+  const CapsuleScene* s = solo12(&error);
+  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const hycol::Model& m = s->robot->model;
+  hycol::Data data(m);
+  std::vector<hycol::Capsule<double>> placed(s->capsules.bodies.size());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
+    for (std::size_t b = 0; b < placed.size(); ++b)
+      placed[b] = hycol::place(s->capsules.fits[b].capsule, data.link_placement[static_cast<std::size_t>(s->capsules.bodies[b].link)]);
+    for (const auto& [a, b] : legs_only ? s->leg_pairs : s->pairs)
+      benchmark::DoNotOptimize(hycol::capsule_distance(placed[static_cast<std::size_t>(a)], placed[static_cast<std::size_t>(b)]).distance);
+  }
+  state.counters["pairs"] = static_cast<double>((legs_only ? s->leg_pairs : s->pairs).size());
 }
 
 // FK + FCL fcl::Capsule distance (with nearest points) for the same pairs.
-void all_pairs_fcl_capsule(benchmark::State& state) {
+void all_pairs_fcl_capsule(benchmark::State& state, bool legs_only) {
   std::string error;
   const CapsuleScene* s = solo12(&error);
   if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
@@ -153,17 +176,17 @@ void all_pairs_fcl_capsule(benchmark::State& state) {
       objects[b]->setTransform(data.link_placement[static_cast<std::size_t>(s->capsules.bodies[b].link)] * local[b]);
       objects[b]->computeAABB();
     }
-    for (const auto& [a, b] : s->pairs) {
+    for (const auto& [a, b] : legs_only ? s->leg_pairs : s->pairs) {
       fcl::DistanceResultd result;
       fcl::distance(objects[static_cast<std::size_t>(a)].get(), objects[static_cast<std::size_t>(b)].get(), request, result);
       benchmark::DoNotOptimize(result.min_distance);
     }
   }
-  state.counters["pairs"] = static_cast<double>(s->pairs.size());
+  state.counters["pairs"] = static_cast<double>((legs_only ? s->leg_pairs : s->pairs).size());
 }
 
 // FK + FCL mesh distance (OBBRSS, nearest points) for the same pairs.
-void all_pairs_fcl_mesh(benchmark::State& state) {
+void all_pairs_fcl_mesh(benchmark::State& state, bool legs_only) {
   std::string error;
   const CapsuleScene* s = solo12(&error);
   if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
@@ -174,20 +197,27 @@ void all_pairs_fcl_mesh(benchmark::State& state) {
   for (auto _ : state) {
     hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
     cdata.update(data);
-    for (const auto& [a, b] : s->pairs) {
+    for (const auto& [a, b] : legs_only ? s->leg_pairs : s->pairs) {
       const auto d = hycol::distance_elements(cdata, s->capsules.bodies[static_cast<std::size_t>(a)].elements,
                                               s->capsules.bodies[static_cast<std::size_t>(b)].elements);
       benchmark::DoNotOptimize(d.distance);
     }
   }
-  state.counters["pairs"] = static_cast<double>(s->pairs.size());
+  state.counters["pairs"] = static_cast<double>((legs_only ? s->leg_pairs : s->pairs).size());
 }
 
 BENCHMARK(one_pair_distance_only);
 BENCHMARK(one_pair_distance_and_jacobian);
-BENCHMARK(all_pairs_with_fk)->Unit(benchmark::kMicrosecond);
-BENCHMARK(all_pairs_fcl_capsule)->Unit(benchmark::kMicrosecond);
-BENCHMARK(all_pairs_fcl_mesh)->Unit(benchmark::kMicrosecond);
+// "legs": the 20 leg-to-leg capsule pairs (the paper's set); "all": every
+// capsule-class pair of Solo-12's triage (also shoulder-leg and base-lower leg).
+BENCHMARK_CAPTURE(all_pairs_with_fk, legs, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(all_pairs_distance_only_with_fk, legs, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(all_pairs_fcl_capsule, legs, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(all_pairs_fcl_mesh, legs, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(all_pairs_with_fk, all, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(all_pairs_distance_only_with_fk, all, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(all_pairs_fcl_capsule, all, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(all_pairs_fcl_mesh, all, false)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -10,15 +10,22 @@ Capsule<double> place(const Capsule<double>& in_body, const Eigen::Isometry3d& b
 
 namespace {
 
-// n^T J_p for the point p fixed to `link`: J_p = J_lin - [p - o]x J_ang, so
-// column i is n.(v_i - (p - o) x w_i) = n.v_i - (n x (p - o)).w_i.
+// Adds sign * n^T J_p for the point p fixed to `link`. With the frame Jacobian,
+// J_p = J_lin - [p - o]x J_ang (paper eq. 3); column by column that is the
+// velocity of p due to joint q: z_q x (p - c_q) for a revolute joint with axis
+// z_q through c_q, z_q for a prismatic one. Working per column avoids building
+// the 6 x n frame Jacobian (and its allocation) for a single row.
 void add_normal_velocity(const Model& model, const Data& data, int link, const Eigen::Vector3d& p,
                          const Eigen::Vector3d& n, double sign, Eigen::Ref<Eigen::RowVectorXd> row) {
-  Matrix6Xd jacobian(6, model.nq());
-  frame_jacobian(model, data, link, jacobian);
-  const Eigen::Vector3d o = data.link_placement[static_cast<std::size_t>(link)].translation();
-  const Eigen::Vector3d m = n.cross(p - o);
-  row += sign * (n.transpose() * jacobian.topRows<3>() - m.transpose() * jacobian.bottomRows<3>());
+  const std::vector<bool>& moves = model.moves[static_cast<std::size_t>(link)];
+  for (int q = 0; q < model.nq(); ++q) {
+    if (!moves[static_cast<std::size_t>(q)]) continue;
+    const auto j = static_cast<std::size_t>(model.actuated[static_cast<std::size_t>(q)]);
+    const Eigen::Vector3d& z = data.joint_axis[j];
+    const double v = model.joints[j].type == JointType::Prismatic ? n.dot(z)
+                                                                  : z.dot((p - data.joint_position[j]).cross(n));
+    row[q] += sign * v;
+  }
 }
 
 }  // namespace
