@@ -68,6 +68,23 @@ const CapsuleScene* solo12(std::string* error) {
   return &scene;
 }
 
+// The scene, or nullptr after marking the benchmark skipped.
+const CapsuleScene* scene_or_skip(benchmark::State& state) {
+  std::string error;
+  const CapsuleScene* s = solo12(&error);
+  if (!s || s->pairs.empty()) {
+    state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+    return nullptr;
+  }
+  return s;
+}
+
+void place_all(const CapsuleScene& s, const hycol::Data& data, std::vector<hycol::Capsule<double>>& placed) {
+  for (std::size_t b = 0; b < placed.size(); ++b)
+    placed[b] = hycol::place(s.capsules.fits[b].capsule,
+                             data.link_placement[static_cast<std::size_t>(s.capsules.bodies[b].link)]);
+}
+
 fcl::Transform3d capsule_frame(const hycol::Capsule<double>& c) {
   fcl::Transform3d x = fcl::Transform3d::Identity();
   x.translation() = 0.5 * (c.a + c.b);
@@ -77,9 +94,8 @@ fcl::Transform3d capsule_frame(const hycol::Capsule<double>& c) {
 }
 
 void one_pair_distance_and_jacobian(benchmark::State& state) {
-  std::string error;
-  const CapsuleScene* s = solo12(&error);
-  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const CapsuleScene* s = scene_or_skip(state);
+  if (!s) return;
   const hycol::Model& m = s->robot->model;
   hycol::Data data(m);
   hycol::forward_kinematics(m, data, s->configurations[0]);
@@ -96,9 +112,8 @@ void one_pair_distance_and_jacobian(benchmark::State& state) {
 }
 
 void one_pair_distance_only(benchmark::State& state) {
-  std::string error;
-  const CapsuleScene* s = solo12(&error);
-  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const CapsuleScene* s = scene_or_skip(state);
+  if (!s) return;
   const hycol::Model& m = s->robot->model;
   hycol::Data data(m);
   hycol::forward_kinematics(m, data, s->configurations[0]);
@@ -112,9 +127,8 @@ void one_pair_distance_only(benchmark::State& state) {
 
 // FK + every capsule pair: distance, witness points and Jacobian row.
 void all_pairs_with_fk(benchmark::State& state, bool legs_only) {
-  std::string error;
-  const CapsuleScene* s = solo12(&error);
-  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const CapsuleScene* s = scene_or_skip(state);
+  if (!s) return;
   const hycol::Model& m = s->robot->model;
   hycol::Data data(m);
   Eigen::RowVectorXd row(m.nq());
@@ -122,8 +136,7 @@ void all_pairs_with_fk(benchmark::State& state, bool legs_only) {
   std::size_t i = 0;
   for (auto _ : state) {
     hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
-    for (std::size_t b = 0; b < placed.size(); ++b)
-      placed[b] = hycol::place(s->capsules.fits[b].capsule, data.link_placement[static_cast<std::size_t>(s->capsules.bodies[b].link)]);
+    place_all(*s, data, placed);
     for (const auto& [a, b] : legs_only ? s->leg_pairs : s->pairs) {
       const auto d = hycol::capsule_distance(placed[static_cast<std::size_t>(a)], placed[static_cast<std::size_t>(b)]);
       hycol::capsule_distance_jacobian(m, data, s->capsules.bodies[static_cast<std::size_t>(a)].link,
@@ -136,17 +149,15 @@ void all_pairs_with_fk(benchmark::State& state, bool legs_only) {
 
 // FK + every capsule pair: distance and witness points only (what FCL computes).
 void all_pairs_distance_only_with_fk(benchmark::State& state, bool legs_only) {
-  std::string error;
-  const CapsuleScene* s = solo12(&error);
-  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const CapsuleScene* s = scene_or_skip(state);
+  if (!s) return;
   const hycol::Model& m = s->robot->model;
   hycol::Data data(m);
   std::vector<hycol::Capsule<double>> placed(s->capsules.bodies.size());
   std::size_t i = 0;
   for (auto _ : state) {
     hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
-    for (std::size_t b = 0; b < placed.size(); ++b)
-      placed[b] = hycol::place(s->capsules.fits[b].capsule, data.link_placement[static_cast<std::size_t>(s->capsules.bodies[b].link)]);
+    place_all(*s, data, placed);
     for (const auto& [a, b] : legs_only ? s->leg_pairs : s->pairs)
       benchmark::DoNotOptimize(hycol::capsule_distance(placed[static_cast<std::size_t>(a)], placed[static_cast<std::size_t>(b)]).distance);
   }
@@ -155,9 +166,8 @@ void all_pairs_distance_only_with_fk(benchmark::State& state, bool legs_only) {
 
 // FK + FCL fcl::Capsule distance (with nearest points) for the same pairs.
 void all_pairs_fcl_capsule(benchmark::State& state, bool legs_only) {
-  std::string error;
-  const CapsuleScene* s = solo12(&error);
-  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const CapsuleScene* s = scene_or_skip(state);
+  if (!s) return;
   const hycol::Model& m = s->robot->model;
   hycol::Data data(m);
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
@@ -187,9 +197,8 @@ void all_pairs_fcl_capsule(benchmark::State& state, bool legs_only) {
 
 // FK + FCL mesh distance (OBBRSS, nearest points) for the same pairs.
 void all_pairs_fcl_mesh(benchmark::State& state, bool legs_only) {
-  std::string error;
-  const CapsuleScene* s = solo12(&error);
-  if (!s || s->pairs.empty()) return state.SkipWithError(error.empty() ? "no capsule pairs" : error.c_str());
+  const CapsuleScene* s = scene_or_skip(state);
+  if (!s) return;
   const hycol::Model& m = s->robot->model;
   hycol::Data data(m);
   hycol::CollisionData cdata(*s->cmodel);

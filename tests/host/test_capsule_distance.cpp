@@ -47,15 +47,11 @@
 #include <vector>
 
 #include "hycol/capsule_distance.hpp"
+#include "test_support.hpp"
 
 namespace {
 
-// For RecordProperty: std::to_string prints 6 fixed decimals.
-std::string sci(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
+using hycol::test::sci;
 
 using Eigen::Vector3d;
 using hycol::Capsule;

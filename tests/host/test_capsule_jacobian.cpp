@@ -42,12 +42,7 @@
 
 namespace {
 
-// For RecordProperty: std::to_string prints 6 fixed decimals.
-std::string sci(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
+using hycol::test::sci;
 
 using Eigen::Vector3d;
 using hycol::Capsule;

@@ -33,6 +33,7 @@ CliResult run_cli(const std::vector<std::string>& args);
 std::string temp_dir(const std::string& name);
 void write_file(const std::string& path, const std::string& content);
 std::string read_file(const std::string& path);  // "" when missing
+std::string sci(double x);  // "%.3g", for RecordProperty (std::to_string prints 6 fixed decimals)
 
 // The message of the InputError that `f` throws ("" and a test failure if it
 // throws nothing or something else).
