@@ -57,7 +57,7 @@ TEST(Jacobian, Solo12MatchesFiniteDifferencesOn1000Configurations) {
   HYCOL_REQUIRE_SHARED();
   const hycol::Robot robot = hycol::load_robot(hycol::test::solo12_config());
   const double err = max_jacobian_error(robot.model, 1000, 1);
-  RecordProperty("max_error", std::to_string(err));
+  RecordProperty("max_error", hycol::test::sci(err));
   EXPECT_LE(err, 1e-6);
 }
 
