@@ -179,7 +179,9 @@ TEST(CliErrors, HelpExitsZero) {
   };
   for (const Case& c : {Case{{"--help"}, "inspect"}, Case{{"inspect", "--help"}, "--json"},
                         Case{{"fk", "--help"}, "--q"}, Case{{"inspect", "-h"}, "--package-path"},
-                        Case{{"fk", "-h"}, "--jacobian"}}) {
+                        Case{{"fk", "-h"}, "--jacobian"}, Case{{"collide", "--help"}, "--pair"},
+                        Case{{"capsules", "--help"}, "--json"}, Case{{"pairs", "--help"}, "--samples"},
+                        Case{{"--help"}, "pairs"}}) {
     SCOPED_TRACE(c.args[0] + (c.args.size() > 1 ? " " + c.args[1] : ""));
     const CliResult r = run_cli(c.args);
     EXPECT_EQ(r.exit_code, 0) << r.err;
