@@ -14,7 +14,8 @@ add_library(hycol_host
   src/capsule_fit.cpp
   src/srdf.cpp
   src/atomic_file.cpp
-  src/triage.cpp)
+  src/triage.cpp
+  src/surface_sampling.cpp)
 target_include_directories(hycol_host PUBLIC include)
 target_link_libraries(hycol_host
   PUBLIC Eigen3::Eigen fcl Threads::Threads hycol_sanitizers

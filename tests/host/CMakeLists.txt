@@ -29,3 +29,4 @@ hycol_add_test(test_cli cli test_cli_errors.cpp test_cli_fk.cpp test_cli_collide
 hycol_add_test(test_shared_data data test_shared_data.cpp)
 hycol_add_test(test_capsules capsules test_capsule_distance.cpp test_capsule_jacobian.cpp test_capsule_fit.cpp)
 hycol_add_test(test_triage triage test_bodies.cpp test_triage.cpp test_conservative.cpp)
+hycol_add_test(test_joint_space joint_space test_surface_sampling.cpp)
