@@ -15,7 +15,8 @@ add_library(hycol_host
   src/srdf.cpp
   src/atomic_file.cpp
   src/triage.cpp
-  src/surface_sampling.cpp)
+  src/surface_sampling.cpp
+  src/parallel.cpp)
 target_include_directories(hycol_host PUBLIC include)
 target_link_libraries(hycol_host
   PUBLIC Eigen3::Eigen fcl Threads::Threads hycol_sanitizers

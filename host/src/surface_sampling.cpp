@@ -12,6 +12,7 @@
 #include "hycol/collision_scene.hpp"
 #include "hycol/error.hpp"
 #include "hycol/kinematics.hpp"
+#include "hycol/parallel.hpp"
 
 namespace hycol {
 
@@ -25,14 +26,6 @@ namespace {
 
 constexpr std::size_t kDrawsPerChunk = 256;
 
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
 
 struct Checker {
   const Model& model;
@@ -74,7 +67,7 @@ SurfaceSamples sample_surface(const Robot& robot, const Body& a, const Body& b, 
   }
 
   const CollisionModel cmodel(model);
-  unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned threads = thread_count(options.threads, ~0ull);
   // Built before any thread runs (see CollisionData).
   std::vector<CollisionData> cdatas;
   for (unsigned i = 0; i < threads; ++i) cdatas.emplace_back(cmodel);
@@ -103,7 +96,7 @@ SurfaceSamples sample_surface(const Robot& robot, const Body& a, const Body& b, 
       Eigen::VectorXd x0(n), x1(n), lo(n), hi(n);
       while (!enough) {
         const std::uint64_t chunk = next_chunk++;
-        std::mt19937_64 rng(splitmix(options.seed ^ splitmix(chunk + 0x5151)));
+        std::mt19937_64 rng = chunk_generator(options.seed, chunk);
         std::vector<Eigen::VectorXd> found;
         const std::uint64_t checks_before = check.checks;
         for (std::size_t d = 0; d < kDrawsPerChunk; ++d) {
@@ -153,18 +146,11 @@ SurfaceSamples sample_surface(const Robot& robot, const Body& a, const Body& b, 
       enough = true;
     }
   };
-  std::atomic<unsigned> running{threads};
-  std::vector<std::thread> pool;
-  for (unsigned i = 0; i < threads; ++i)
-    pool.emplace_back([&, i]() {
-      worker(cdatas[i]);
-      --running;
-    });
-  while (running > 0) {
-    if (progress) progress(std::min<std::size_t>(prefix_points, options.points), options.points);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  for (auto& t : pool) t.join();
+  run_parallel(
+      threads, [&](unsigned i) { worker(cdatas[i]); },
+      [&]() {
+        if (progress) progress(std::min<std::size_t>(prefix_points, options.points), options.points);
+      });
   if (!failure.empty()) throw RuntimeFailure(failure);
   if (progress) progress(options.points, options.points);
 

@@ -19,6 +19,7 @@
 #include "hycol/collision_scene.hpp"
 #include "hycol/error.hpp"
 #include "hycol/kinematics.hpp"
+#include "hycol/parallel.hpp"
 #include "hycol/srdf.hpp"
 
 namespace hycol {
@@ -39,19 +40,6 @@ namespace {
 
 constexpr std::uint64_t kChunk = 1024;
 
-// SplitMix64: decorrelated seeds for each chunk from (seed, chunk).
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-// Uniform in [lo, hi) from 53 random bits: the same numbers on every standard library.
-double uniform(std::mt19937_64& rng, double lo, double hi) {
-  const double u = static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
-  return lo + (hi - lo) * u;
-}
 
 // Actuated joints on the tree path between two links.
 std::vector<int> joints_between(const Model& m, int a, int b) {
@@ -202,8 +190,7 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
   std::mutex failure_mutex;
   std::string failure;
 
-  unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::uint64_t>(threads, chunks));
+  const unsigned threads = thread_count(options.threads, chunks);
   // Every CollisionData is built here, before any thread runs: FCL's
   // CollisionObject constructor recomputes the shared geometry's local AABB,
   // which would race with the other threads' placements.
@@ -217,13 +204,13 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
       std::vector<fcl::AABBd> boxes(bodies.size());
       std::vector<Capsule<double>> placed(bodies.size());
       for (std::uint64_t chunk = next++; chunk < chunks; chunk = next++) {
-        std::mt19937_64 rng(splitmix(options.seed ^ splitmix(chunk)));
+        std::mt19937_64 rng = chunk_generator(options.seed, chunk);
         std::vector<Accumulator>& acc = per_chunk[chunk];
         const std::uint64_t first = chunk * kChunk, last = std::min(options.samples, first + kChunk);
         for (std::uint64_t s = first; s < last; ++s) {
           for (int i = 0; i < model.nq(); ++i) {
             const Interval& r = model.sampling_range[static_cast<std::size_t>(i)];
-            q[i] = uniform(rng, r.lower, r.upper);
+            q[i] = r.lower + (r.upper - r.lower) * uniform01(rng);
           }
           if (s < distance_configurations.size()) distance_configurations[s] = q;
           forward_kinematics(model, data, q);
@@ -273,18 +260,11 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
       next = chunks;
     }
   };
-  std::atomic<unsigned> running{threads};
-  std::vector<std::thread> pool;
-  for (unsigned i = 0; i < threads; ++i)
-    pool.emplace_back([&, i]() {
-      worker(cdatas[i]);
-      --running;
-    });
-  while (running > 0) {
-    if (progress) progress(done, options.samples);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  for (auto& t : pool) t.join();
+  run_parallel(
+      threads, [&](unsigned i) { worker(cdatas[i]); },
+      [&]() {
+        if (progress) progress(done, options.samples);
+      });
   if (!failure.empty()) throw RuntimeFailure("triage: " + failure);
   if (progress) progress(options.samples, options.samples);
 
@@ -355,9 +335,7 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
     }
   };
   if (!candidates.empty() && k > 0) {
-    std::vector<std::thread> distance_pool;
-    for (unsigned i = 0; i < threads; ++i) distance_pool.emplace_back(distance_worker, std::ref(cdatas[i]));
-    for (auto& t : distance_pool) t.join();
+    run_parallel(threads, [&](unsigned i) { distance_worker(cdatas[i]); }, {});
     if (!failure.empty()) throw RuntimeFailure("triage: " + failure);
   }
   for (std::size_t c = 0; c < candidates.size(); ++c) {
