@@ -19,8 +19,27 @@
 namespace hycol {
 namespace {
 
+// FCL's CollisionObject constructor calls computeLocalAABB() on its geometry,
+// which rewrites (through intermediate values) a bounding box that every
+// CollisionData of the model shares and reads in update(). These geometries
+// compute it once, in CollisionModel's constructor, and ignore later calls, so
+// a CollisionData can be built while other threads use the model.
+template <class Geometry>
+class LocalAabbOnce final : public Geometry {
+ public:
+  using Geometry::Geometry;
+  void computeLocalAABB() override {
+    if (computed_) return;
+    Geometry::computeLocalAABB();
+    computed_ = true;
+  }
+
+ private:
+  bool computed_ = false;  // written only while the CollisionModel is built
+};
+
 std::shared_ptr<fcl::CollisionGeometryd> make_bvh(const TriangleMesh& mesh) {
-  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  auto bvh = std::make_shared<LocalAabbOnce<fcl::BVHModel<fcl::OBBRSSd>>>();
   std::vector<fcl::Vector3d> points(mesh.vertices.begin(), mesh.vertices.end());
   std::vector<fcl::Triangle> triangles;
   triangles.reserve(mesh.triangles.size());
@@ -28,7 +47,6 @@ std::shared_ptr<fcl::CollisionGeometryd> make_bvh(const TriangleMesh& mesh) {
   bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(points.size()));
   bvh->addSubModel(points, triangles);
   bvh->endModel();
-  bvh->computeLocalAABB();
   return bvh;
 }
 
@@ -40,18 +58,18 @@ CollisionModel::CollisionModel(const Model& model) : model_(&model) {
   for (const CollisionElement& element : model.collision) {
     std::shared_ptr<fcl::CollisionGeometryd> g;
     if (const auto* box = std::get_if<Box>(&element.shape)) {
-      g = std::make_shared<fcl::Boxd>(box->size);
+      g = std::make_shared<LocalAabbOnce<fcl::Boxd>>(box->size);
     } else if (const auto* cyl = std::get_if<Cylinder>(&element.shape)) {
-      g = std::make_shared<fcl::Cylinderd>(cyl->radius, cyl->length);
+      g = std::make_shared<LocalAabbOnce<fcl::Cylinderd>>(cyl->radius, cyl->length);
     } else if (const auto* sphere = std::get_if<Sphere>(&element.shape)) {
-      g = std::make_shared<fcl::Sphered>(sphere->radius);
+      g = std::make_shared<LocalAabbOnce<fcl::Sphered>>(sphere->radius);
     } else {
       const Mesh& mesh = std::get<Mesh>(element.shape);
       auto& cached = bvhs[mesh.data.get()];
       if (!cached) cached = make_bvh(*mesh.data);
       g = cached;
     }
-    g->computeLocalAABB();
+    g->computeLocalAABB();  // the one real computation (shared BVHs: the first)
     geometries_.push_back(std::move(g));
   }
 }

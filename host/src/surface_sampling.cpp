@@ -68,8 +68,7 @@ SurfaceSamples sample_surface(const Robot& robot, const Body& a, const Body& b, 
 
   const CollisionModel cmodel(model);
   const unsigned threads = thread_count(options.threads, ~0ull);
-  // Built before any thread runs (see CollisionData).
-  std::vector<CollisionData> cdatas;
+  std::vector<CollisionData> cdatas;  // one per thread
   for (unsigned i = 0; i < threads; ++i) cdatas.emplace_back(cmodel);
 
   std::mutex mutex;

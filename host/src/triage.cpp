@@ -191,9 +191,7 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
   std::string failure;
 
   const unsigned threads = thread_count(options.threads, chunks);
-  // Every CollisionData is built here, before any thread runs: FCL's
-  // CollisionObject constructor recomputes the shared geometry's local AABB,
-  // which would race with the other threads' placements.
+  // One CollisionData per thread, reused by the distance phase.
   std::vector<CollisionData> cdatas;
   for (unsigned i = 0; i < threads; ++i) cdatas.emplace_back(cmodel);
 

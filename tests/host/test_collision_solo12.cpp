@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include <fcl/geometry/collision_geometry.h>
+
 #include "hycol/collision_scene.hpp"
 #include "hycol/robot_config.hpp"
 #include "test_support.hpp"
@@ -90,6 +92,17 @@ TEST_F(Solo12Collision, DistanceIsConsistentWithCollideAndVertexBounds) {
   }
   EXPECT_GT(free, 12);
   EXPECT_GT(colliding, 5);
+}
+
+TEST_F(Solo12Collision, NewCollisionDataLeavesTheSharedGeometryAlone) {
+  // FCL's CollisionObject constructor recomputes its geometry's local box; on a
+  // shared geometry that is a write racing with other threads' update().
+  auto& g = *cmodel_->geometries()[0];
+  const double radius = g.aabb_radius;
+  g.aabb_radius = 123.0;  // a marker the recomputation would overwrite
+  hycol::CollisionData cdata(*cmodel_);
+  EXPECT_EQ(g.aabb_radius, 123.0);
+  g.aabb_radius = radius;
 }
 
 TEST_F(Solo12Collision, SharedMeshesShareOneBvh) {

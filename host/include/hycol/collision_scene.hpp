@@ -33,9 +33,9 @@ class CollisionModel {
   std::vector<std::shared_ptr<fcl::CollisionGeometry<double>>> geometries_;
 };
 
-// Build every CollisionData before other threads use the CollisionModel: FCL's
-// CollisionObject constructor recomputes the shared geometry's local bounding
-// box (a write), which races with placements running in other threads.
+// One per thread. Safe to construct while other threads use the same
+// CollisionModel: the model's geometries compute their local bounding box once
+// (FCL's CollisionObject constructor would otherwise rewrite it).
 class CollisionData {
  public:
   explicit CollisionData(const CollisionModel& cmodel);
