@@ -125,51 +125,54 @@ void one_pair_distance_only(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(hycol::capsule_distance(ca, cb).distance);
 }
 
+// One configuration per iteration: FK, then place(data) once, then
+// query(data, a, b) for every pair of the chosen set.
+template <class Place, class Query>
+void over_configurations(benchmark::State& state, const CapsuleScene& s, bool legs_only, Place place, Query query) {
+  const hycol::Model& m = s.robot->model;
+  const auto& pairs = legs_only ? s.leg_pairs : s.pairs;
+  hycol::Data data(m);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    hycol::forward_kinematics(m, data, s.configurations[i++ & 255]);
+    place(data);
+    for (const auto& [a, b] : pairs) query(data, static_cast<std::size_t>(a), static_cast<std::size_t>(b));
+  }
+  state.counters["pairs"] = static_cast<double>(pairs.size());
+}
+
 // FK + every capsule pair: distance, witness points and Jacobian row.
 void all_pairs_with_fk(benchmark::State& state, bool legs_only) {
   const CapsuleScene* s = scene_or_skip(state);
   if (!s) return;
-  const hycol::Model& m = s->robot->model;
-  hycol::Data data(m);
-  Eigen::RowVectorXd row(m.nq());
   std::vector<hycol::Capsule<double>> placed(s->capsules.bodies.size());
-  std::size_t i = 0;
-  for (auto _ : state) {
-    hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
-    place_all(*s, data, placed);
-    for (const auto& [a, b] : legs_only ? s->leg_pairs : s->pairs) {
-      const auto d = hycol::capsule_distance(placed[static_cast<std::size_t>(a)], placed[static_cast<std::size_t>(b)]);
-      hycol::capsule_distance_jacobian(m, data, s->capsules.bodies[static_cast<std::size_t>(a)].link,
-                                       s->capsules.bodies[static_cast<std::size_t>(b)].link, d, row);
-      benchmark::DoNotOptimize(row.data());
-    }
-  }
-  state.counters["pairs"] = static_cast<double>((legs_only ? s->leg_pairs : s->pairs).size());
+  Eigen::RowVectorXd row(s->robot->model.nq());
+  over_configurations(
+      state, *s, legs_only, [&](const hycol::Data& data) { place_all(*s, data, placed); },
+      [&](const hycol::Data& data, std::size_t a, std::size_t b) {
+        const auto d = hycol::capsule_distance(placed[a], placed[b]);
+        hycol::capsule_distance_jacobian(s->robot->model, data, s->capsules.bodies[a].link, s->capsules.bodies[b].link,
+                                         d, row);
+        benchmark::DoNotOptimize(row.data());
+      });
 }
 
 // FK + every capsule pair: distance and witness points only (what FCL computes).
 void all_pairs_distance_only_with_fk(benchmark::State& state, bool legs_only) {
   const CapsuleScene* s = scene_or_skip(state);
   if (!s) return;
-  const hycol::Model& m = s->robot->model;
-  hycol::Data data(m);
   std::vector<hycol::Capsule<double>> placed(s->capsules.bodies.size());
-  std::size_t i = 0;
-  for (auto _ : state) {
-    hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
-    place_all(*s, data, placed);
-    for (const auto& [a, b] : legs_only ? s->leg_pairs : s->pairs)
-      benchmark::DoNotOptimize(hycol::capsule_distance(placed[static_cast<std::size_t>(a)], placed[static_cast<std::size_t>(b)]).distance);
-  }
-  state.counters["pairs"] = static_cast<double>((legs_only ? s->leg_pairs : s->pairs).size());
+  over_configurations(
+      state, *s, legs_only, [&](const hycol::Data& data) { place_all(*s, data, placed); },
+      [&](const hycol::Data&, std::size_t a, std::size_t b) {
+        benchmark::DoNotOptimize(hycol::capsule_distance(placed[a], placed[b]).distance);
+      });
 }
 
 // FK + FCL fcl::Capsule distance (with nearest points) for the same pairs.
 void all_pairs_fcl_capsule(benchmark::State& state, bool legs_only) {
   const CapsuleScene* s = scene_or_skip(state);
   if (!s) return;
-  const hycol::Model& m = s->robot->model;
-  hycol::Data data(m);
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
   std::vector<fcl::Transform3d> local;
   for (const auto& fit : s->capsules.fits) {
@@ -179,40 +182,32 @@ void all_pairs_fcl_capsule(benchmark::State& state, bool legs_only) {
   }
   fcl::DistanceRequestd request;
   request.enable_nearest_points = true;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
-    for (std::size_t b = 0; b < objects.size(); ++b) {
-      objects[b]->setTransform(data.link_placement[static_cast<std::size_t>(s->capsules.bodies[b].link)] * local[b]);
-      objects[b]->computeAABB();
-    }
-    for (const auto& [a, b] : legs_only ? s->leg_pairs : s->pairs) {
-      fcl::DistanceResultd result;
-      fcl::distance(objects[static_cast<std::size_t>(a)].get(), objects[static_cast<std::size_t>(b)].get(), request, result);
-      benchmark::DoNotOptimize(result.min_distance);
-    }
-  }
-  state.counters["pairs"] = static_cast<double>((legs_only ? s->leg_pairs : s->pairs).size());
+  over_configurations(
+      state, *s, legs_only,
+      [&](const hycol::Data& data) {
+        for (std::size_t b = 0; b < objects.size(); ++b) {
+          objects[b]->setTransform(data.link_placement[static_cast<std::size_t>(s->capsules.bodies[b].link)] * local[b]);
+          objects[b]->computeAABB();
+        }
+      },
+      [&](const hycol::Data&, std::size_t a, std::size_t b) {
+        fcl::DistanceResultd result;
+        fcl::distance(objects[a].get(), objects[b].get(), request, result);
+        benchmark::DoNotOptimize(result.min_distance);
+      });
 }
 
 // FK + FCL mesh distance (OBBRSS, nearest points) for the same pairs.
 void all_pairs_fcl_mesh(benchmark::State& state, bool legs_only) {
   const CapsuleScene* s = scene_or_skip(state);
   if (!s) return;
-  const hycol::Model& m = s->robot->model;
-  hycol::Data data(m);
   hycol::CollisionData cdata(*s->cmodel);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    hycol::forward_kinematics(m, data, s->configurations[i++ & 255]);
-    cdata.update(data);
-    for (const auto& [a, b] : legs_only ? s->leg_pairs : s->pairs) {
-      const auto d = hycol::distance_elements(cdata, s->capsules.bodies[static_cast<std::size_t>(a)].elements,
-                                              s->capsules.bodies[static_cast<std::size_t>(b)].elements);
-      benchmark::DoNotOptimize(d.distance);
-    }
-  }
-  state.counters["pairs"] = static_cast<double>((legs_only ? s->leg_pairs : s->pairs).size());
+  over_configurations(
+      state, *s, legs_only, [&](const hycol::Data& data) { cdata.update(data); },
+      [&](const hycol::Data&, std::size_t a, std::size_t b) {
+        benchmark::DoNotOptimize(
+            hycol::distance_elements(cdata, s->capsules.bodies[a].elements, s->capsules.bodies[b].elements).distance);
+      });
 }
 
 BENCHMARK(one_pair_distance_only);

@@ -41,10 +41,9 @@ class Reader {
   }
 
   void check_keys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed) const {
-    std::set<std::string> seen;
+    check_unique(node, where);
     for (const auto& kv : node) {
       const std::string key = this->key(kv, where);
-      if (!seen.insert(key).second) fail(kv.first, where.empty() ? key : where + "." + key, "key given twice");
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -57,7 +56,7 @@ class Reader {
     std::set<std::string> seen;
     for (const auto& kv : node) {
       const std::string name = key(kv, where);
-      if (!seen.insert(name).second) fail(kv.first, where + "." + name, "key given twice");
+      if (!seen.insert(name).second) fail(kv.first, where.empty() ? name : where + "." + name, "key given twice");
     }
   }
 
