@@ -65,12 +65,15 @@ namespace {
 constexpr int kRimSamples = 64;      // per cylinder rim
 constexpr int kSphereSamples = 1024;  // per ball, for hull_volume only
 
-double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+// Parameter t in [0, 1] of the point of segment [a, b] nearest to p.
+double nearest_parameter(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const double denom = ab.squaredNorm();
-  double t = denom > 0 ? (p - a).dot(ab) / denom : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  return (p - (a + t * ab)).norm();
+  return std::clamp(denom > 0 ? (p - a).dot(ab) / denom : 0.0, 0.0, 1.0);
+}
+
+double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return (p - (a + nearest_parameter(p, a, b) * (b - a))).norm();
 }
 
 // How far the ball reaches from the segment. Shared by the fit and by
@@ -319,12 +322,10 @@ struct ConstrainedVolume {
   static void constraints(unsigned m, double* result, unsigned /*n*/, const double* x, double* grad, void* self_) {
     const auto* self = static_cast<const ConstrainedVolume*>(self_);
     const Eigen::Vector3d a(x[0], x[1], x[2]), b(x[3], x[4], x[5]);
-    const Eigen::Vector3d ab = b - a;
-    const double denom = ab.squaredNorm();
     for (unsigned i = 0; i < m; ++i) {
       const BodyPoint& q = (*self->balls)[i];
-      const double t = std::clamp(denom > 0 ? (q.p - a).dot(ab) / denom : 0.0, 0.0, 1.0);
-      const Eigen::Vector3d diff = (a + t * ab) - q.p;
+      const double t = nearest_parameter(q.p, a, b);
+      const Eigen::Vector3d diff = (a + t * (b - a)) - q.p;
       const double dist = diff.norm();
       result[i] = dist + q.radius - x[6];
       if (grad) {

@@ -71,23 +71,19 @@ SurfaceSamples sample_surface(const Robot& robot, const Body& a, const Body& b, 
   std::vector<CollisionData> cdatas;  // one per thread
   for (unsigned i = 0; i < threads; ++i) cdatas.emplace_back(cmodel);
 
+  struct ChunkResult {
+    std::vector<Eigen::VectorXd> points;  // surface points, in draw order
+    std::uint64_t checks = 0;             // collision checks spent
+  };
   std::mutex mutex;
-  std::map<std::uint64_t, std::vector<Eigen::VectorXd>> finished;  // chunk -> its surface points
-  std::map<std::uint64_t, std::uint64_t> finished_checks;
+  std::map<std::uint64_t, ChunkResult> finished;
+  // Chunks 0 .. prefix_end - 1 are all finished and hold prefix_points points:
+  // only that prefix is used, so the result does not depend on scheduling.
+  std::uint64_t prefix_end = 0;
+  std::atomic<std::size_t> prefix_points{0};
   std::atomic<std::uint64_t> next_chunk{0};
   std::atomic<bool> enough{false};
-  std::atomic<std::size_t> prefix_points{0};
   std::string failure;
-
-  // Points from the longest run of finished chunks 0..k.
-  auto prefix_count = [&]() {
-    std::size_t count = 0;
-    for (std::uint64_t c = 0;; ++c) {
-      auto it = finished.find(c);
-      if (it == finished.end()) return count;
-      count += it->second.size();
-    }
-  };
 
   auto worker = [&](CollisionData& cdata) {
     try {
@@ -102,14 +98,10 @@ SurfaceSamples sample_surface(const Robot& robot, const Body& a, const Body& b, 
           bool inside = true;
           for (Eigen::Index i = 0; i < n; ++i) {
             x0[i] = lower[i] + (upper[i] - lower[i]) * uniform01(rng);
-            double v = x0[i] + options.step * (2 * uniform01(rng) - 1);
-            if (periodic[static_cast<std::size_t>(i)]) {
-              // Stay on the same branch of the angle: the segment may leave the
-              // range, its surface point is folded back below.
-            } else if (v < lower[i] || v > upper[i]) {
-              inside = false;
-            }
-            x1[i] = v;
+            x1[i] = x0[i] + options.step * (2 * uniform01(rng) - 1);
+            // A periodic joint's segment may leave the range: its surface point
+            // is folded back below. Other joints must stay inside.
+            if (!periodic[static_cast<std::size_t>(i)] && (x1[i] < lower[i] || x1[i] > upper[i])) inside = false;
           }
           if (!inside) continue;
           const bool c0 = check.colliding(x0), c1 = check.colliding(x1);
@@ -132,12 +124,12 @@ SurfaceSamples sample_surface(const Robot& robot, const Body& a, const Body& b, 
           found.push_back(p);
         }
         std::lock_guard<std::mutex> lock(mutex);
-        finished[chunk] = std::move(found);
-        finished_checks[chunk] = check.checks - checks_before;
-        const std::size_t count = prefix_count();
-        prefix_points = count;
-        if (count >= options.points) enough = true;
-        if (chunk > 4096 && count == 0) throw RuntimeFailure("sample: no free/colliding segment in 1,000,000 draws");
+        finished[chunk] = {std::move(found), check.checks - checks_before};
+        for (auto it = finished.find(prefix_end); it != finished.end(); it = finished.find(++prefix_end))
+          prefix_points += it->second.points.size();
+        if (prefix_points >= options.points) enough = true;
+        if (chunk > 4096 && prefix_points == 0)
+          throw RuntimeFailure("sample: no free/colliding segment in 1,000,000 draws");
       }
     } catch (const std::exception& e) {
       std::lock_guard<std::mutex> lock(mutex);
@@ -160,8 +152,9 @@ SurfaceSamples sample_surface(const Robot& robot, const Body& a, const Body& b, 
   std::vector<Eigen::VectorXd> images;
   std::size_t k = 0;
   for (std::uint64_t c = 0; k < options.points; ++c) {
-    out.collision_checks += finished_checks.at(c);
-    for (const Eigen::VectorXd& p : finished.at(c)) {
+    const ChunkResult& chunk = finished.at(c);
+    out.collision_checks += chunk.checks;
+    for (const Eigen::VectorXd& p : chunk.points) {
       if (k == options.points) break;
       out.points.col(static_cast<Eigen::Index>(k++)) = p;
       ++out.segments;
