@@ -12,6 +12,16 @@ find_package(NLopt 2.7 REQUIRED)                     # libnlopt-cxx-dev (capsule
 find_package(Qhull REQUIRED)                         # libqhull-dev (convex hull volumes)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)      # liburdfdom-dev
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)      # libtinyxml-dev (URDF/SRDF XML)
+find_package(nanoflann REQUIRED)                     # libnanoflann-dev (exact d_S: k-d tree)
+find_package(Ceres 2.0 REQUIRED)                     # libceres-dev (MLP training: Levenberg-Marquardt)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)          # libfftw3-dev (Fourier baseline)
+find_package(PNG REQUIRED)                           # libpng-dev (d_S pictures)
+# libsvm-dev ships neither a CMake config nor a .pc file.
+find_path(LIBSVM_INCLUDE_DIR svm.h PATH_SUFFIXES libsvm REQUIRED)
+find_library(LIBSVM_LIBRARY svm REQUIRED)
+add_library(hycol_libsvm INTERFACE)
+target_include_directories(hycol_libsvm SYSTEM INTERFACE ${LIBSVM_INCLUDE_DIR})
+target_link_libraries(hycol_libsvm INTERFACE ${LIBSVM_LIBRARY})
 find_package(Threads REQUIRED)
 if(HYCOL_BUILD_TESTS)
   find_package(GTest REQUIRED)                       # libgtest-dev, libgmock-dev

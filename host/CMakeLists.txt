@@ -16,11 +16,22 @@ add_library(hycol_host
   src/atomic_file.cpp
   src/triage.cpp
   src/surface_sampling.cpp
-  src/parallel.cpp)
+  src/parallel.cpp
+  src/joint_space.cpp
+  src/surface_distance.cpp
+  src/distance_dataset.cpp
+  src/npy.cpp
+  src/mlp.cpp
+  src/mlp_training.cpp
+  src/conservative_offset.cpp
+  src/fourier_model.cpp
+  src/svm_model.cpp
+  src/field_plots.cpp)
 target_include_directories(hycol_host PUBLIC include)
 target_link_libraries(hycol_host
-  PUBLIC Eigen3::Eigen fcl Threads::Threads hycol_sanitizers
-  PRIVATE hycol_warnings NLopt::nlopt Qhull::qhull_r assimp::assimp yaml-cpp PkgConfig::URDFDOM PkgConfig::TINYXML)
+  PUBLIC Eigen3::Eigen fcl Threads::Threads nlohmann_json::nlohmann_json hycol_sanitizers
+  PRIVATE hycol_warnings NLopt::nlopt Qhull::qhull_r assimp::assimp yaml-cpp PkgConfig::URDFDOM PkgConfig::TINYXML
+    nanoflann::nanoflann Ceres::ceres PkgConfig::FFTW3 hycol_libsvm PNG::PNG)
 target_compile_definitions(hycol_host PUBLIC HYCOL_VERSION="${PROJECT_VERSION}")
 
 add_executable(hycol
@@ -30,7 +41,9 @@ add_executable(hycol
   tools/hycol/cmd_fk.cpp
   tools/hycol/cmd_collide.cpp
   tools/hycol/cmd_capsules.cpp
-  tools/hycol/cmd_pairs.cpp)
+  tools/hycol/cmd_pairs.cpp
+  tools/hycol/cmd_sample.cpp
+  tools/hycol/cmd_train.cpp)
 target_link_libraries(hycol PRIVATE hycol_host hycol_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(HYCOL_BUILD_BENCHMARKS)
