@@ -1,1 +1,168 @@
-// placeholder
+#include "hycol/mlp_training.hpp"
+
+#include <ceres/ceres.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "hycol/error.hpp"
+#include "hycol/parallel.hpp"
+
+namespace hycol {
+
+namespace {
+
+// Rows [begin_t, end_t) go to thread t: a fixed partition, so every residual
+// and Jacobian entry is computed the same way whatever the thread count.
+template <class F>
+void parallel_rows(unsigned threads, Eigen::Index rows, const F& f) {
+  if (threads <= 1 || rows < 1024) {
+    f(Eigen::Index{0}, rows);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) {
+    const Eigen::Index begin = rows * t / threads, end = rows * (t + 1) / threads;
+    pool.emplace_back([&f, begin, end] { f(begin, end); });
+  }
+  for (std::thread& th : pool) th.join();
+}
+
+class DistanceResiduals final : public ceres::CostFunction {
+ public:
+  DistanceResiduals(const Mlp& shape, const DistanceSet& set, Eigen::Index rows, unsigned threads)
+      : shape_(shape), set_(set), rows_(rows), threads_(threads) {
+    set_num_residuals(static_cast<int>(rows));
+    mutable_parameter_block_sizes()->push_back(static_cast<std::int32_t>(shape.size()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const auto P = static_cast<Eigen::Index>(shape_.size());
+    Mlp net(shape_.layers(), Eigen::Map<const Eigen::VectorXd>(parameters[0], P));
+    std::atomic<bool> finite{true};
+    parallel_rows(threads_, rows_, [&](Eigen::Index begin, Eigen::Index end) {
+      for (Eigen::Index k = begin; k < end; ++k) {
+        const double y = jacobians && jacobians[0]
+                             ? net.evaluate_parameter_gradient(set_.q.col(k).data(), jacobians[0] + k * P)
+                             : net.evaluate(set_.q.col(k).data(), nullptr);
+        residuals[k] = y - set_.d[k];
+        if (!std::isfinite(residuals[k])) finite = false;
+      }
+    });
+    return finite;
+  }
+
+ private:
+  const Mlp& shape_;
+  const DistanceSet& set_;
+  Eigen::Index rows_;
+  unsigned threads_;
+};
+
+// Glorot-uniform weights, zero biases, output bias at the mean target.
+Eigen::VectorXd initial_parameters(const std::vector<int>& layers, const DistanceSet& train, std::uint64_t seed,
+                                   int restart) {
+  std::mt19937_64 rng = chunk_generator(seed, 1000 + static_cast<std::uint64_t>(restart));
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(mlp_parameter_count(layers)));
+  Eigen::Index at = 0;
+  for (std::size_t l = 0; l + 1 < layers.size(); ++l) {
+    const int in = layers[l], out = layers[l + 1];
+    const double limit = std::sqrt(6.0 / (in + out));
+    for (int k = 0; k < in * out; ++k) p[at++] = limit * (2 * uniform01(rng) - 1);
+    if (l + 2 == layers.size()) p[at] = train.d.mean();
+    at += out;
+  }
+  return p;
+}
+
+class ProgressCallback final : public ceres::IterationCallback {
+ public:
+  ProgressCallback(const TrainingProgress& progress, Eigen::Index rows) : progress_(progress), rows_(rows) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (progress_) progress_(s.iteration, std::sqrt(2 * s.cost / static_cast<double>(rows_)));
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const TrainingProgress& progress_;
+  Eigen::Index rows_;
+};
+
+}  // namespace
+
+double rmse(const DistanceModel& model, const DistanceSet& set, unsigned threads) {
+  if (set.size() == 0) return 0;
+  const unsigned t = thread_count(threads, static_cast<std::uint64_t>(set.size() / 4096 + 1));
+  std::vector<double> partial(t, 0.0);
+  parallel_rows(t, set.size(), [&](Eigen::Index begin, Eigen::Index end) {
+    double s = 0;
+    for (Eigen::Index k = begin; k < end; ++k) {
+      const double e = model.evaluate(set.q.col(k).data(), nullptr) - set.d[k];
+      s += e * e;
+    }
+    partial[static_cast<std::size_t>(begin * t / set.size())] = s;
+  });
+  double s = 0;
+  for (double v : partial) s += v;
+  return std::sqrt(s / static_cast<double>(set.size()));
+}
+
+Mlp train_mlp(const std::vector<int>& layers, const DistanceSet& train, const DistanceSet& validation,
+              const MlpTrainingOptions& o, MlpTrainingReport* report, const TrainingProgress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (train.size() == 0) throw InputError("train: the training set is empty");
+  if (layers.front() != 2 * train.dimension()) throw InputError("train: --model input size does not match the pair");
+  if (o.max_iterations < 1 || o.restarts < 1) throw InputError("train: iterations and restarts must be positive");
+  const Eigen::Index rows =
+      o.max_train > 0 ? std::min<Eigen::Index>(train.size(), static_cast<Eigen::Index>(o.max_train)) : train.size();
+  const unsigned threads = thread_count(o.threads, ~0ull);
+
+  Mlp best(layers, initial_parameters(layers, train, o.seed, 0));
+  double best_validation = std::numeric_limits<double>::infinity();
+  MlpTrainingReport r;
+  for (int restart = 0; restart < o.restarts; ++restart) {
+    const Mlp shape(layers, initial_parameters(layers, train, o.seed, restart));
+    Eigen::VectorXd theta = shape.parameters();
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    problem.AddResidualBlock(new DistanceResiduals(shape, train, rows, threads), nullptr, theta.data());
+
+    ceres::Solver::Options so;
+    so.minimizer_type = ceres::TRUST_REGION;
+    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = o.max_iterations;
+    so.function_tolerance = o.function_tolerance;
+    so.gradient_tolerance = 1e-14;
+    so.parameter_tolerance = 1e-12;
+    so.num_threads = 1;  // the residual block parallelises itself, deterministically
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    ProgressCallback callback(progress, rows);
+    so.callbacks.push_back(&callback);
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    if (!summary.IsSolutionUsable())
+      throw RuntimeFailure("train: the optimiser failed: " + summary.message);
+
+    const Mlp net(layers, theta);
+    const double v = validation.size() > 0 ? rmse(net, validation, threads) : std::sqrt(2 * summary.final_cost / rows);
+    if (v < best_validation) {
+      best_validation = v;
+      best = net;
+      r.iterations = static_cast<int>(summary.iterations.size());
+      r.train_rmse = std::sqrt(2 * summary.final_cost / static_cast<double>(rows));
+      r.validation_rmse = v;
+      r.termination = summary.message;
+    }
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (report) *report = r;
+  return best;
+}
+
+}  // namespace hycol

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -25,16 +27,25 @@ std::mt19937_64 chunk_generator(std::uint64_t seed, std::uint64_t chunk) {
 }
 
 void run_parallel(unsigned threads, const std::function<void(unsigned)>& worker, const std::function<void()>& tick) {
-  std::atomic<unsigned> running{threads};
+  std::mutex mutex;
+  std::condition_variable finished;
+  unsigned running = threads;
   std::vector<std::thread> pool;
   for (unsigned i = 0; i < threads; ++i)
     pool.emplace_back([&, i]() {
       worker(i);
-      --running;
+      std::lock_guard<std::mutex> lock(mutex);
+      if (--running == 0) finished.notify_one();
     });
-  while (running > 0) {
-    if (tick) tick();
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  {
+    // Ticks every 100 ms, but returns as soon as the last worker is done.
+    std::unique_lock<std::mutex> lock(mutex);
+    while (running > 0) {
+      lock.unlock();
+      if (tick) tick();
+      lock.lock();
+      finished.wait_for(lock, std::chrono::milliseconds(100), [&] { return running == 0; });
+    }
   }
   for (auto& t : pool) t.join();
 }

@@ -60,4 +60,8 @@ struct Model {
   const Joint& actuated_joint(int q) const { return joints[static_cast<std::size_t>(actuated[static_cast<std::size_t>(q)])]; }
 };
 
+// Actuated joints (q indices, ascending) on the tree path between two links:
+// the only joints that move one relative to the other.
+std::vector<int> joints_between(const Model& model, int link_a, int link_b);
+
 }  // namespace hycol

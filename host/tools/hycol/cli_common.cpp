@@ -1,5 +1,7 @@
 #include "cli_common.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -58,6 +60,30 @@ std::string fmt(double value, int precision) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
   return buffer;
+}
+
+void ProgressReporter::operator()(const std::string& stage, std::size_t done, std::size_t total) {
+  if (!checked_) {
+    tty_ = ::isatty(STDERR_FILENO) != 0;
+    checked_ = true;
+  }
+  if (stage != stage_) {
+    stage_ = stage;
+    last_decile_ = -1;
+  }
+  if (total == 0) return;
+  const int percent = static_cast<int>(100 * done / total);
+  const int decile = percent / 10;
+  if (tty_) {
+    constexpr int kWidth = 30;
+    const int filled = kWidth * percent / 100;
+    std::fprintf(stderr, "\r%-10s [%s%s] %3d%% (%zu / %zu)", stage.c_str(), std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                 std::string(static_cast<std::size_t>(kWidth - filled), '.').c_str(), percent, done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  } else if (decile != last_decile_) {
+    std::fprintf(stderr, "%s: %d%% (%zu / %zu)\n", stage.c_str(), decile * 10, done, total);
+  }
+  last_decile_ = decile;
 }
 
 }  // namespace hycol::cli

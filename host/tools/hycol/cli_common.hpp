@@ -32,4 +32,16 @@ std::string fmt(double value, int precision = 6);
 
 using Command = std::function<int()>;
 
+// Progress on stderr: a bar redrawn in place on a terminal, one line per 10%
+// otherwise (logs, CI). One instance per stage name.
+class ProgressReporter {
+ public:
+  void operator()(const std::string& stage, std::size_t done, std::size_t total);
+
+ private:
+  std::string stage_;
+  int last_decile_ = -1;
+  bool tty_ = false, checked_ = false;
+};
+
 }  // namespace hycol::cli

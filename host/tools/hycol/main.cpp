@@ -12,6 +12,8 @@ Command register_fk(CLI::App& app);
 Command register_collide(CLI::App& app);
 Command register_capsules(CLI::App& app);
 Command register_pairs(CLI::App& app);
+Command register_sample(CLI::App& app);
+Command register_train(CLI::App& app);
 }  // namespace hycol::cli
 
 int main(int argc, char** argv) {
@@ -30,6 +32,8 @@ int main(int argc, char** argv) {
   add(&register_collide);
   add(&register_capsules);
   add(&register_pairs);
+  add(&register_sample);
+  add(&register_train);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

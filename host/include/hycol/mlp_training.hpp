@@ -1,0 +1,45 @@
+// Training the joint-space MLP: Levenberg-Marquardt (Ceres) on the residuals
+// d̂(q_k) − d_S(q_k) of the whole training set, from a seeded Glorot start.
+//
+// The residuals are one Ceres block whose rows are filled by a fixed
+// partition over the threads, so the result is the same for any thread count
+// (Ceres then sums and factorises on one thread). The iterate with the lowest
+// validation RMSE is kept.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "hycol/distance_set.hpp"
+#include "hycol/mlp.hpp"
+
+namespace hycol {
+
+struct MlpTrainingOptions {
+  std::uint64_t seed = 1;
+  int max_iterations = 400;
+  int restarts = 1;                 // independent starts; the best on validation wins
+  unsigned threads = 0;             // 0: every core
+  std::size_t max_train = 0;        // use the first max_train rows (0: all)
+  double function_tolerance = 1e-9;
+};
+
+struct MlpTrainingReport {
+  int iterations = 0;
+  double train_rmse = 0;
+  double validation_rmse = 0;
+  double seconds = 0;
+  std::string termination;
+};
+
+using TrainingProgress = std::function<void(int iteration, double train_rmse)>;
+
+Mlp train_mlp(const std::vector<int>& layers, const DistanceSet& train, const DistanceSet& validation,
+              const MlpTrainingOptions& options, MlpTrainingReport* report = nullptr,
+              const TrainingProgress& progress = {});
+
+// Root mean square of d̂ − d_S over a set.
+double rmse(const DistanceModel& model, const DistanceSet& set, unsigned threads = 0);
+
+}  // namespace hycol
