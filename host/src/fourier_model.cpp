@@ -235,8 +235,9 @@ FourierModel fit_fourier(const DistanceGrid& grid, std::size_t keep) {
         flat = flat * static_cast<std::size_t>(extent) + static_cast<std::size_t>(index);
         if (resolution[ui] % 2 == 0 && std::abs(k[ui]) == highest[ui]) weight *= 0.5;
       }
+      const fftw_complex& transformed = spectrum.get()[flat];
       const std::complex<double> coefficient =
-          std::complex<double>(spectrum.get()[flat][0], spectrum.get()[flat][1]) * (weight / static_cast<double>(nodes));
+          std::complex<double>(transformed[0], transformed[1]) * (weight / static_cast<double>(nodes));
       RankedTerm ranked{};
       ranked.term.frequency = k;
       const bool dc = std::all_of(k.begin(), k.end(), [](int entry) { return entry == 0; });

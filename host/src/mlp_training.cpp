@@ -33,8 +33,8 @@ void parallel_rows(unsigned threads, Eigen::Index rows, const F& f) {
 
 class DistanceResiduals final : public ceres::CostFunction {
  public:
-  DistanceResiduals(const Mlp& shape, const DistanceSet& set, Eigen::Index rows, unsigned threads)
-      : shape_(shape), set_(set), rows_(rows), threads_(threads) {
+  DistanceResiduals(const Mlp& shape, const DistanceSet& set, Eigen::Index rows, unsigned threads, double cutoff)
+      : shape_(shape), set_(set), rows_(rows), threads_(threads), cutoff_(cutoff) {
     set_num_residuals(static_cast<int>(rows));
     mutable_parameter_block_sizes()->push_back(static_cast<std::int32_t>(shape.size()));
   }
@@ -48,8 +48,15 @@ class DistanceResiduals final : public ceres::CostFunction {
         const double y = jacobians && jacobians[0]
                              ? net.evaluate_parameter_gradient(set_.q.col(k).data(), jacobians[0] + k * P)
                              : net.evaluate(set_.q.col(k).data(), nullptr);
-        residuals[k] = y - set_.d[k];
-        if (!std::isfinite(residuals[k])) finite = false;
+        const double d = set_.d[k];
+        double r = y - d;
+        // Beyond the cutoff only the side matters: d̂ must stay beyond it too.
+        if (cutoff_ > 0 && d > cutoff_) r = std::min(y - cutoff_, 0.0);
+        else if (cutoff_ > 0 && d < -cutoff_) r = std::max(y + cutoff_, 0.0);
+        residuals[k] = r;
+        if (r == 0 && cutoff_ > 0 && std::abs(d) > cutoff_ && jacobians && jacobians[0])
+          std::fill(jacobians[0] + k * P, jacobians[0] + (k + 1) * P, 0.0);
+        if (!std::isfinite(r)) finite = false;
       }
     });
     return finite;
@@ -60,6 +67,7 @@ class DistanceResiduals final : public ceres::CostFunction {
   const DistanceSet& set_;
   Eigen::Index rows_;
   unsigned threads_;
+  double cutoff_;
 };
 
 // Glorot-uniform weights, zero biases, output bias at the mean target.
@@ -129,12 +137,12 @@ Mlp train_mlp(const std::vector<int>& layers, const DistanceSet& train, const Di
     ceres::Problem::Options po;
     po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
     ceres::Problem problem(po);
-    problem.AddResidualBlock(new DistanceResiduals(shape, train, rows, threads), nullptr, theta.data());
+    problem.AddResidualBlock(new DistanceResiduals(shape, train, rows, threads, o.cutoff), nullptr, theta.data());
 
     ceres::Solver::Options so;
     so.minimizer_type = ceres::TRUST_REGION;
     so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    so.linear_solver_type = ceres::DENSE_QR;
+    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
     so.max_num_iterations = o.max_iterations;
     so.function_tolerance = o.function_tolerance;
     so.gradient_tolerance = 1e-14;

@@ -123,8 +123,8 @@ TEST(FourierModel, AllTermsInterpolateTheGrid) {
   // Noise fills the whole spectrum; mixed even and odd resolutions exercise the Nyquist split.
   std::mt19937_64 generator(3);
   std::uniform_real_distribution<double> uniform(-1, 1);
-  const DistanceGrid grid =
-      sample_grid(Eigen::Vector3d(0.2, -2.0, 1.0), {6, 5, 4}, [&](const Eigen::VectorXd&) { return uniform(generator); });
+  const DistanceGrid grid = sample_grid(Eigen::Vector3d(0.2, -2.0, 1.0), {6, 5, 4},
+                                        [&](const Eigen::VectorXd&) { return uniform(generator); });
   const FourierModel model = fit_fourier(grid, 1000000);
   // Continuous frequencies per joint: N for odd N, N + 1 for even (±N/2 both);
   // 7 * 5 * 5 = 175 of them, in 87 conjugate pairs plus DC.

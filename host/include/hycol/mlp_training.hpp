@@ -23,6 +23,10 @@ struct MlpTrainingOptions {
   unsigned threads = 0;             // 0: every core
   std::size_t max_train = 0;        // use the first max_train rows (0: all)
   double function_tolerance = 1e-9;
+  // > 0: configurations farther than this from S (either side) only ask d̂ to
+  // be beyond it too, which leaves the network's capacity to the band
+  // around S where the safety controller acts. 0: plain least squares.
+  double cutoff = 0;
 };
 
 struct MlpTrainingReport {

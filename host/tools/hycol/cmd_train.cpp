@@ -97,6 +97,9 @@ Command register_train(CLI::App& app) {
   cmd->add_flag("--resample", args->resample, "Sample a new dataset even if the folder has one");
   cmd->add_option("--iterations", args->mlp.max_iterations, "MLP: Levenberg-Marquardt iterations")->capture_default_str();
   cmd->add_option("--restarts", args->mlp.restarts, "MLP: random starts, best on validation kept")->capture_default_str();
+  cmd->add_option("--cutoff", args->mlp.cutoff,
+                  "MLP: beyond this |d_S| (rad) only the side is fitted (0: least squares everywhere)")
+      ->capture_default_str();
   cmd->add_option("--max-train", args->mlp.max_train, "MLP: use the first N training rows (0: all)")->capture_default_str();
   cmd->add_option("--svm-c", args->svm.c, "SVM: C")->capture_default_str();
   cmd->add_option("--svm-gamma", args->svm.gamma, "SVM: RBF gamma on [cos q, sin q]")->capture_default_str();
@@ -159,7 +162,7 @@ Command register_train(CLI::App& app) {
       model = std::make_unique<Mlp>(train_mlp(layers, ds.train, ds.validation, args->mlp, &report, tick));
       progress("train", static_cast<std::size_t>(args->mlp.max_iterations), static_cast<std::size_t>(args->mlp.max_iterations));
       training = {{"optimizer", "Levenberg-Marquardt (Ceres)"}, {"iterations", report.iterations},
-                  {"restarts", args->mlp.restarts},        {"train_rmse", report.train_rmse},
+                  {"restarts", args->mlp.restarts}, {"cutoff", args->mlp.cutoff},        {"train_rmse", report.train_rmse},
                   {"validation_rmse", report.validation_rmse}, {"termination", report.termination}};
     }
     const double train_seconds = since(t_train);
