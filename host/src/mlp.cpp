@@ -34,6 +34,8 @@ double tanh_slope(double z) {
 
 std::vector<int> parse_mlp_layers(const std::string& text, int dimension) {
   std::vector<int> layers;
+  if (!text.empty() && text.back() == ',')
+    throw InputError("--model: '" + text + "': layer sizes are integers from 1 to " + std::to_string(kMaxWidth));
   std::stringstream s(text);
   std::string item;
   while (std::getline(s, item, ',')) {
@@ -82,6 +84,7 @@ void Mlp::set_parameters(const Eigen::VectorXd& parameters) {
                      std::to_string(mlp_parameter_count(layers_)));
   if (!parameters.allFinite()) throw InputError("mlp: non-finite parameters");
   parameters_ = parameters;
+  lipschitz_global_ = spectral_bound();
 }
 
 std::string Mlp::spec() const {
@@ -224,17 +227,26 @@ double Mlp::lipschitz_bound(const double* center, double h) const {
     std::copy(nlo, nlo + in, glo);
     std::copy(nhi, nhi + in, ghi);
   }
-  // ∂d̂/∂q_i = −sin q_i g_cos + cos q_i g_sin, so |∂d̂/∂q_i| ≤ |(g_cos, g_sin)|.
+  // ∂d̂/∂q_i = −sin q_i · g_cos + cos q_i · g_sin, by interval products (exact
+  // for a point box).
+  auto product = [](double a0, double a1, double b0, double b1, double* lo_out, double* hi_out) {
+    const double c[4] = {a0 * b0, a0 * b1, a1 * b0, a1 * b1};
+    *lo_out = std::min({c[0], c[1], c[2], c[3]});
+    *hi_out = std::max({c[0], c[1], c[2], c[3]});
+  };
   double sum = 0;
   for (int i = 0; i < n; ++i) {
-    const double gc = std::max(std::abs(glo[i]), std::abs(ghi[i]));
-    const double gs = std::max(std::abs(glo[n + i]), std::abs(ghi[n + i]));
-    sum += gc * gc + gs * gs;
+    double p0, p1, r0, r1;
+    product(-hi[0][n + i], -lo[0][n + i], glo[i], ghi[i], &p0, &p1);   // −sin q · g_cos
+    product(lo[0][i], hi[0][i], glo[n + i], ghi[n + i], &r0, &r1);     // cos q · g_sin
+    const double m = std::max(std::abs(p0 + r0), std::abs(p1 + r1));
+    sum += m * m;
   }
-  return std::sqrt(sum);
+  // Both are bounds; intervals can be the looser one on large boxes.
+  return std::min(std::sqrt(sum), lipschitz_global_);
 }
 
-double Mlp::lipschitz_global() const {
+double Mlp::spectral_bound() const {
   double bound = 1;
   for (std::size_t l = 0; l + 1 < layers_.size(); ++l) {
     const int in = layers_[l], out = layers_[l + 1];

@@ -35,7 +35,7 @@ class Mlp final : public DistanceModel {
 
   // Product of the layers' spectral norms (tanh is 1-Lipschitz, the feature
   // map too): the global Lipschitz bound of the certificate.
-  double lipschitz_global() const;
+  double lipschitz_global() const { return lipschitz_global_; }
 
   // d̂(q) and ∂d̂/∂θ (size() values) for training.
   double evaluate_parameter_gradient(const double* q, double* dparameters) const;
@@ -54,6 +54,8 @@ class Mlp final : public DistanceModel {
   Eigen::VectorXd parameters_;
   std::vector<std::size_t> offsets_;
   int widest_ = 0;
+  double lipschitz_global_ = 0;
+  double spectral_bound() const;
 };
 
 }  // namespace hycol

@@ -25,8 +25,9 @@ struct MlpTrainingOptions {
   double function_tolerance = 1e-9;
   // > 0: configurations farther than this from S (either side) only ask d̂ to
   // be beyond it too, which leaves the network's capacity to the band
-  // around S where the safety controller acts. 0: plain least squares.
-  double cutoff = 0;
+  // around S where the safety controller acts (its activation distance d0 is
+  // smaller). 0: plain least squares everywhere, as in the paper.
+  double cutoff = 0.3;
 };
 
 struct MlpTrainingReport {
