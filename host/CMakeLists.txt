@@ -43,7 +43,8 @@ add_executable(hycol
   tools/hycol/cmd_capsules.cpp
   tools/hycol/cmd_pairs.cpp
   tools/hycol/cmd_sample.cpp
-  tools/hycol/cmd_train.cpp)
+  tools/hycol/cmd_train.cpp
+  tools/hycol/cmd_mirror.cpp)
 target_link_libraries(hycol PRIVATE hycol_host hycol_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(HYCOL_BUILD_BENCHMARKS)

@@ -86,7 +86,7 @@ nlohmann::json vector_json(const Eigen::VectorXd& v) { return std::vector<double
 DatasetOptions resolved(const DatasetOptions& o, int n) {
   DatasetOptions r = o;
   if (r.surface_points == 0) r.surface_points = n <= 2 ? 10000 : 50000;
-  if (r.train == 0) r.train = n <= 2 ? 40000 : 150000;
+  if (r.train == 0) r.train = n <= 2 ? 20000 : 60000;
   if (r.validation == 0) r.validation = n <= 2 ? 200000 : 400000;
   if (r.grid_resolution == 0) r.grid_resolution = n == 1 ? 4096 : n == 2 ? 256 : n == 3 ? 64 : 24;
   if (r.test == 0) throw InputError("--test: the test set cannot be empty");

@@ -166,7 +166,7 @@ RobotConfig load_robot_config(const std::string& path) {
   if (!root.IsMap()) throw InputError(path + ": expected a mapping at the top level");
   try {
     r.check_keys(root, "", {"name", "urdf", "srdf", "package_paths", "joints", "sampling_range", "ignore_pairs",
-                            "capsules", "reference_capsules"});
+                            "capsules", "reference_capsules", "joint_space"});
     if (root["name"]) config.name = r.string(root["name"], "name");
     if (!root["urdf"]) r.fail(root, "urdf", "required key is missing");
     config.urdf = r.string(root["urdf"], "urdf");
@@ -200,6 +200,28 @@ RobotConfig load_robot_config(const std::string& path) {
     }
     if (const YAML::Node c = root["capsules"]) config.capsules = r.capsules(c, "capsules");
     if (const YAML::Node c = root["reference_capsules"]) config.reference_capsules = r.capsules(c, "reference_capsules");
+    if (const YAML::Node js = root["joint_space"]) {
+      r.expect_map(js, "joint_space");
+      r.check_unique(js, "joint_space");
+      for (const auto& kv : js) {
+        const std::string pair = r.key(kv, "joint_space"), where = "joint_space." + pair;
+        r.expect_map(kv.second, where);
+        r.check_keys(kv.second, where, {"mirror_of", "signs"});
+        if (!kv.second["mirror_of"]) r.fail(kv.second, where + ".mirror_of", "required key is missing");
+        if (!kv.second["signs"]) r.fail(kv.second, where + ".signs", "required key is missing");
+        RobotConfig::JointSpaceMirror m;
+        m.source = r.string(kv.second["mirror_of"], where + ".mirror_of");
+        const YAML::Node signs = kv.second["signs"];
+        if (!signs.IsSequence()) r.fail(signs, where + ".signs", "expected a list of 1 or -1, one per joint");
+        for (const auto& v : signs) {
+          const double sign = r.number(v, where + ".signs");
+          if (sign != 1 && sign != -1) r.fail(v, where + ".signs", "expected 1 or -1");
+          m.signs.push_back(sign);
+        }
+        m.line = r.line(kv.first);
+        config.joint_space_mirrors[pair] = m;
+      }
+    }
     if (const YAML::Node ip = root["ignore_pairs"]) {
       if (!ip.IsSequence()) r.fail(ip, "ignore_pairs", "expected a list of [link, link] pairs");
       for (const auto& pair : ip) {

@@ -58,6 +58,32 @@ TEST(CliTrain, SampleThenTrainOnTheBundledRobot) {
   const json ms = read_json(dir + "/metrics.json");
   EXPECT_EQ(ms["model"], "svm");
   EXPECT_GT(ms["size"].get<int>(), 0);
+
+  // The right shoulder from the left one's network, checked on its own samples.
+  const std::string fr = hycol::test::temp_dir("cli_train_hookquad_fr");
+  const auto mirrored = hycol::test::run_cli({"mirror", hycol::test::bundled_config(), "--pair",
+                                              "base_link|FR_UPPER_LEG", "--from", dir, "--model", "4,8,1", "-o", fr,
+                                              "--points", "800", "--train", "3000", "--validation", "3000", "--test",
+                                              "20000", "--grid", "48", "--no-plots"});
+  ASSERT_EQ(mirrored.exit_code, 0) << mirrored.err;
+  const json mm = read_json(fr + "/metrics.json");
+  EXPECT_EQ(mm["pair"], "FR_UPPER_LEG|base_link");
+  EXPECT_EQ(mm["mirror_of"], "FL_UPPER_LEG|base_link");
+  EXPECT_EQ(mm["joints"], json::array({"FR_HAA", "FR_HFE"}));
+  // A true mirror image: the network is as good on the right as on the left.
+  EXPECT_NEAR(mm["rmse_band"].get<double>(), m["rmse_band"].get<double>(), 0.2 * m["rmse_band"].get<double>());
+  EXPECT_LE(mm["false_negatives_source_offset"].get<int>(), 2);
+  EXPECT_EQ(mm["false_negatives_certified"], 0);
+  // Without its sign flip the same network is far off: the check can fail.
+  const std::string wrong = hycol::test::temp_dir("cli_train_hookquad_wrong");
+  hycol::test::write_file(wrong + "/robot.yaml",
+                          "name: hookquad\nurdf: " + hycol::test::source_path("host/robots/hookquad/hookquad.urdf") +
+                              "\nsampling_range: {default: [-pi, pi]}\n"
+                              "joint_space:\n  FR_UPPER_LEG|base_link: {mirror_of: FL_UPPER_LEG|base_link, signs: [1, 1]}\n");
+  const auto unflipped = hycol::test::run_cli({"mirror", wrong + "/robot.yaml", "--pair", "base_link|FR_UPPER_LEG",
+                                               "--from", dir, "--model", "4,8,1", "-o", fr, "--no-plots"});
+  ASSERT_EQ(unflipped.exit_code, 0) << unflipped.err;
+  EXPECT_GT(read_json(fr + "/metrics.json")["false_negatives_source_offset"].get<int>(), 100);
 }
 
 TEST(CliTrain, BadInputIsAOneLineErrorAndWritesNothing) {

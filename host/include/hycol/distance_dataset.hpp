@@ -31,7 +31,7 @@ namespace hycol {
 struct DatasetOptions {
   std::size_t surface_points = 0;  // 0: 10,000 for n_R <= 2, 50,000 above
   std::uint64_t seed = 1;
-  std::size_t train = 0;           // 0: 40,000 for n_R <= 2, 150,000 above
+  std::size_t train = 0;           // 0: 20,000 for n_R <= 2, 60,000 above
   std::size_t validation = 0;      // 0: 200,000 for n_R <= 2, 400,000 above
   std::size_t test = 1000000;
   double near_share = 0.5;         // of train and validation

@@ -18,7 +18,7 @@ namespace hycol {
 
 struct MlpTrainingOptions {
   std::uint64_t seed = 1;
-  int max_iterations = 400;
+  int max_iterations = 200;
   int restarts = 1;                 // independent starts; the best on validation wins
   unsigned threads = 0;             // 0: every core
   std::size_t max_train = 0;        // use the first max_train rows (0: all)

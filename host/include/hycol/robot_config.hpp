@@ -39,6 +39,14 @@ struct RobotConfig {
   // with the fitted ones in reports (e.g. Solo-12's published capsules).
   std::map<std::string, PinnedCapsule> capsules;
   std::map<std::string, PinnedCapsule> reference_capsules;
+  // `joint_space`: PAIR: {mirror_of: PAIR, signs: [±1, ...]}: the pair's
+  // model is the other's with q_R(this) = signs ⊙ q_R(other), joint by joint.
+  struct JointSpaceMirror {
+    std::string source;
+    std::vector<double> signs;
+    int line = 0;
+  };
+  std::map<std::string, JointSpaceMirror> joint_space_mirrors;
 };
 
 RobotConfig load_robot_config(const std::string& path);

@@ -24,3 +24,13 @@ reference_capsules:
   FR_LOWER_LEG: {a: [0, -0.008, 0], b: [0, -0.008, -0.16], radius: 0.015}
   HL_LOWER_LEG: {a: [0, 0.008, 0], b: [0, 0.008, -0.16], radius: 0.015}
   HR_LOWER_LEG: {a: [0, -0.008, 0], b: [0, -0.008, -0.16], radius: 0.015}
+# The four shoulders are mirror images: q_R(FR) = (-HAA, HFE) of FL's, the
+# hind legs mirror the front ones front to back (HFE, KFE flip). `hycol
+# mirror` derives their models from FL's and checks them on their own samples.
+joint_space:
+  FR_UPPER_LEG|base_link: {mirror_of: FL_UPPER_LEG|base_link, signs: [-1, 1]}
+  HL_UPPER_LEG|base_link: {mirror_of: FL_UPPER_LEG|base_link, signs: [1, -1]}
+  HR_UPPER_LEG|base_link: {mirror_of: FL_UPPER_LEG|base_link, signs: [-1, -1]}
+  FR_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [-1, 1, 1]}
+  HL_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [1, -1, -1]}
+  HR_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [-1, -1, -1]}

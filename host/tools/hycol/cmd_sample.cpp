@@ -13,7 +13,7 @@ void add_sample_options(CLI::App& cmd, DatasetOptions& o) {
   cmd.add_option("--points", o.surface_points, "Collision-surface points (0: 10,000 for 2 joints, 50,000 above)")
       ->capture_default_str();
   cmd.add_option("--seed", o.seed, "Random seed")->capture_default_str();
-  cmd.add_option("--train", o.train, "Training configurations (0: 40,000 for 2 joints, 150,000 above)")
+  cmd.add_option("--train", o.train, "Training configurations (0: 20,000 for 2 joints, 60,000 above)")
       ->capture_default_str();
   cmd.add_option("--validation", o.validation,
                  "Validation configurations, which tune the empirical offset (0: 200,000 / 400,000)")

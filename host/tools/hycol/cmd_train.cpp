@@ -21,6 +21,7 @@
 #include "hycol/fourier_model.hpp"
 #include "hycol/mlp_training.hpp"
 #include "hycol/svm_model.hpp"
+#include "model_report.hpp"
 #include "sample_options.hpp"
 
 namespace hycol::cli {
@@ -29,6 +30,7 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+constexpr double kBand = 0.3;  // rad: the band around S where accuracy is also reported
 
 // "4,20,1" -> "mlp-4-20-1", "fourier:112" -> "fourier-112": file-name safe.
 std::string model_tag(const DistanceModel& m) {
@@ -73,6 +75,115 @@ double evaluation_ns(const DistanceModel& m, const DistanceSet& test) {
 
 }  // namespace
 
+json evaluate_and_write(const Robot& robot, const JointSpaceDataset& ds, const DistanceModel& model,
+                        const ReportOptions& r) {
+  const unsigned threads = r.threads;
+  const JointSpaceProblem& problem = ds.problem;
+  const OffsetMetrics m = offset_metrics(model, ds.validation, ds.test, threads);
+  Eigen::MatrixXd all(problem.dimension(), ds.surface.cols() + ds.images.cols());
+  all << ds.surface, ds.images;
+  const SurfaceDistance surface(all);
+  CertificateOptions certificate = r.certificate;
+  certificate.threads = threads;
+  // d_S to points overestimates the distance to S by up to half the spacing.
+  certificate.coverage_margin = ds.surface_spacing_max / 2;
+  const auto t_cert = Clock::now();
+  const auto* mlp = dynamic_cast<const Mlp*>(&model);
+  CollisionLabeler labeler(robot, ds.problem, threads);
+  const Certificate cert = certify_offset(model, labeler, ds.problem, surface, ds.grid,
+                                          mlp ? mlp->lipschitz_global() : 0.0, certificate);
+  const double certify_seconds = since(t_cert);
+  const Classification certified = classify(model, ds.test, cert.offset, threads);
+  double band_squared = 0;
+  std::size_t band = 0;
+  for (Eigen::Index k = 0; k < ds.test.size(); ++k)
+    if (std::abs(ds.test.d[k]) < kBand) {
+      const double e = model.evaluate(ds.test.q.col(k).data(), nullptr) - ds.test.d[k];
+      band_squared += e * e;
+      ++band;
+    }
+
+  json out;
+  out["pair"] = problem.pair;
+  if (mlp) out["model"] = mlp->layers();
+  else out["model"] = model.spec();
+  out["joints"] = problem.joint_names;
+  out["rmse"] = m.rmse;
+  out["lost_range_pct"] = m.lost_range_pct;
+  out["false_negatives"] = m.false_negatives;
+  out["test_size"] = m.test_size;
+  out["offset_empirical"] = m.offset_empirical;
+  out["offset_certified"] = cert.offset;
+  out["train_seconds"] = r.train_seconds;
+  // Beyond the interface keys:
+  out["robot"] = problem.robot;
+  out["kind"] = model.kind();
+  out["size"] = model.size();
+  out["size_unit"] = model.size_unit();
+  out["rmse_band"] = band ? std::sqrt(band_squared / static_cast<double>(band)) : 0.0;
+  out["band"] = kBand;
+  out["test_free"] = m.test_free;
+  out["test_colliding"] = m.test_colliding;
+  out["offset_test_min"] = m.offset_test_min;
+  out["max_abs_error"] = m.max_abs_error;
+  out["max_abs_error_near_surface"] = m.max_abs_error_near;
+  out["lost_range_pct_certified"] = certified.lost_range_pct();
+  out["false_negatives_certified"] = certified.false_negatives;
+  out["evaluation_ns"] = evaluation_ns(model, ds.test);
+  out["sample_seconds"] = r.sample_seconds;
+  out["certify_seconds"] = certify_seconds;
+  out["certificate"] = {{"offset", cert.offset},
+                        {"lower_bound", cert.lower_bound},
+                        {"converged", cert.converged},
+                        {"boxes", cert.boxes},
+                        {"collision_checks", cert.collision_checks},
+                        {"smallest_box_half_width", cert.smallest_box},
+                        {"coverage_margin", certificate.coverage_margin},
+                        {"lipschitz_formula_offset", cert.lipschitz_formula},
+                        {"grid_epsilon", cert.grid_epsilon},
+                        {"lipschitz_global", cert.lipschitz_global}};
+  out["training"] = r.training;
+  out["dataset"] = {{"seed", ds.options.seed},       {"surface_points", ds.surface.cols()},
+                    {"train", ds.train.size()},       {"validation", ds.validation.size()},
+                    {"grid", ds.grid.values.size()},  {"surface_spacing_max", ds.surface_spacing_max}};
+  for (const auto& [key, value] : r.extra.items()) out[key] = value;
+  out["tool_version"] = HYCOL_VERSION;
+
+  const std::string tag = model_tag(model);
+  json saved = out;
+  saved["model_data"] = model_json(model);
+  write_file_atomically(r.dir + "/" + tag + ".json", saved.dump(2) + "\n");
+  std::vector<std::string> pictures;
+  if (problem.dimension() == 2 && r.plots) {
+    const std::string pdir = r.dir + "/" + tag;
+    std::filesystem::create_directories(pdir);
+    FieldPlotInput in;
+    in.model = &model;
+    in.truth = &ds.grid;
+    in.test = &ds.test;
+    in.offset = m.offset_empirical;
+    in.joint_names = problem.joint_names;
+    in.title = problem.robot + " " + problem.pair + " " + model.spec();
+    pictures = write_field_plots(pdir, in);
+  }
+  write_file_atomically(r.dir + "/metrics.json", out.dump(2) + "\n");
+
+  std::printf("%s %s: %zu %s, trained in %.1f s\n", problem.pair.c_str(), model.spec().c_str(), model.size(),
+              model.size_unit().c_str(), r.train_seconds);
+  std::printf("  test RMSE %.4f rad (%.4f within %.1f rad of S; max error %.4f, %.4f within 0.1 rad) on %llu configurations\n",
+              m.rmse, out["rmse_band"].get<double>(), kBand, m.max_abs_error, m.max_abs_error_near,
+              static_cast<unsigned long long>(m.test_size));
+  std::printf("  empirical offset %.4f rad: lost range %.3f%%, %llu false negatives (test minimum %.4f)\n",
+              m.offset_empirical, m.lost_range_pct, static_cast<unsigned long long>(m.false_negatives),
+              m.offset_test_min);
+  std::printf("  certified offset %.4f rad%s: lost range %.3f%%, %llu false negatives (one-shot Lipschitz form %.3f)\n",
+              cert.offset, cert.converged ? "" : " (budget spent)", certified.lost_range_pct(),
+              static_cast<unsigned long long>(certified.false_negatives), cert.lipschitz_formula);
+  std::printf("wrote %s/metrics.json and %s/%s.json%s\n", r.dir.c_str(), r.dir.c_str(), tag.c_str(),
+              pictures.empty() ? "" : (" and " + std::to_string(pictures.size()) + " pictures").c_str());
+  return out;
+}
+
 Command register_train(CLI::App& app) {
   auto* cmd = app.add_subcommand("train", "Fit a joint-space distance model of a pair and make it conservative");
   struct Args {
@@ -110,7 +221,6 @@ Command register_train(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-plots", args->no_plots, "2-joint pairs: do not write the Fig. 5 pictures");
   return [args]() {
-    const auto t_start = Clock::now();
     const Robot robot = load(args->robot);
     const JointSpaceProblem problem = joint_space_problem(robot, args->pair);
     // The model spec is checked before any sampling time is spent.
@@ -167,96 +277,15 @@ Command register_train(CLI::App& app) {
     }
     const double train_seconds = since(t_train);
 
-    const OffsetMetrics m = offset_metrics(*model, ds.validation, ds.test, threads);
-    Eigen::MatrixXd all(problem.dimension(), ds.surface.cols() + ds.images.cols());
-    all << ds.surface, ds.images;
-    const SurfaceDistance surface(all);
-    args->certificate.threads = threads;
-    // d_S to points overestimates the distance to S by up to half the spacing.
-    args->certificate.coverage_margin = ds.surface_spacing_max / 2;
-    const auto t_cert = Clock::now();
-    const auto* mlp = dynamic_cast<const Mlp*>(model.get());
-    CollisionLabeler labeler(robot, ds.problem, threads);
-    const Certificate cert = certify_offset(*model, labeler, ds.problem, surface, ds.grid,
-                                            mlp ? mlp->lipschitz_global() : 0.0, args->certificate);
-    const double certify_seconds = since(t_cert);
-    const Classification certified = classify(*model, ds.test, cert.offset, threads);
-
-    json out;
-    out["pair"] = problem.pair;
-    if (mlp) out["model"] = mlp->layers();
-    else out["model"] = model->spec();
-    out["joints"] = problem.joint_names;
-    out["rmse"] = m.rmse;
-    out["lost_range_pct"] = m.lost_range_pct;
-    out["false_negatives"] = m.false_negatives;
-    out["test_size"] = m.test_size;
-    out["offset_empirical"] = m.offset_empirical;
-    out["offset_certified"] = cert.offset;
-    out["train_seconds"] = train_seconds;
-    // Beyond the interface keys:
-    out["robot"] = problem.robot;
-    out["kind"] = model->kind();
-    out["size"] = model->size();
-    out["size_unit"] = model->size_unit();
-    out["test_free"] = m.test_free;
-    out["test_colliding"] = m.test_colliding;
-    out["offset_test_min"] = m.offset_test_min;
-    out["max_abs_error"] = m.max_abs_error;
-    out["max_abs_error_near_surface"] = m.max_abs_error_near;
-    out["lost_range_pct_certified"] = certified.lost_range_pct();
-    out["false_negatives_certified"] = certified.false_negatives;
-    out["evaluation_ns"] = evaluation_ns(*model, ds.test);
-    out["sample_seconds"] = sample_seconds;
-    out["certify_seconds"] = certify_seconds;
-    out["total_seconds"] = since(t_start);
-    out["certificate"] = {{"offset", cert.offset},
-                          {"lower_bound", cert.lower_bound},
-                          {"converged", cert.converged},
-                          {"boxes", cert.boxes},
-                          {"collision_checks", cert.collision_checks},
-                          {"smallest_box_half_width", cert.smallest_box},
-                          {"coverage_margin", args->certificate.coverage_margin},
-                          {"lipschitz_formula_offset", cert.lipschitz_formula},
-                          {"grid_epsilon", cert.grid_epsilon},
-                          {"lipschitz_global", cert.lipschitz_global}};
-    out["training"] = training;
-    out["dataset"] = {{"seed", ds.options.seed},       {"surface_points", ds.surface.cols()},
-                      {"train", ds.train.size()},       {"validation", ds.validation.size()},
-                      {"grid", ds.grid.values.size()},  {"surface_spacing_max", ds.surface_spacing_max}};
-    out["tool_version"] = HYCOL_VERSION;
-
-    const std::string tag = model_tag(*model);
-    json saved = out;
-    saved["model_data"] = model_json(*model);
-    write_file_atomically(args->dir + "/" + tag + ".json", saved.dump(2) + "\n");
-    std::vector<std::string> pictures;
-    if (problem.dimension() == 2 && !args->no_plots) {
-      const std::string pdir = args->dir + "/" + tag;
-      std::filesystem::create_directories(pdir);
-      FieldPlotInput in;
-      in.model = model.get();
-      in.truth = &ds.grid;
-      in.test = &ds.test;
-      in.offset = m.offset_empirical;
-      in.joint_names = problem.joint_names;
-      in.title = problem.robot + " " + problem.pair + " " + model->spec();
-      pictures = write_field_plots(pdir, in);
-    }
-    write_file_atomically(args->dir + "/metrics.json", out.dump(2) + "\n");
-
-    std::printf("%s %s: %zu %s, trained in %.1f s\n", problem.pair.c_str(), model->spec().c_str(), model->size(),
-                model->size_unit().c_str(), train_seconds);
-    std::printf("  test RMSE %.4f rad (max error %.4f, %.4f within 0.1 rad of S) on %llu configurations\n", m.rmse,
-                m.max_abs_error, m.max_abs_error_near, static_cast<unsigned long long>(m.test_size));
-    std::printf("  empirical offset %.4f rad: lost range %.3f%%, %llu false negatives (test minimum %.4f)\n",
-                m.offset_empirical, m.lost_range_pct, static_cast<unsigned long long>(m.false_negatives),
-                m.offset_test_min);
-    std::printf("  certified offset %.4f rad%s: lost range %.3f%%, %llu false negatives (one-shot Lipschitz form %.3f)\n",
-                cert.offset, cert.converged ? "" : " (budget spent)", certified.lost_range_pct(),
-                static_cast<unsigned long long>(certified.false_negatives), cert.lipschitz_formula);
-    std::printf("wrote %s/metrics.json and %s/%s.json%s\n", args->dir.c_str(), args->dir.c_str(), tag.c_str(),
-                pictures.empty() ? "" : (" and " + std::to_string(pictures.size()) + " pictures").c_str());
+    ReportOptions report;
+    report.dir = args->dir;
+    report.threads = threads;
+    report.certificate = args->certificate;
+    report.plots = !args->no_plots;
+    report.train_seconds = train_seconds;
+    report.sample_seconds = sample_seconds;
+    report.training = training;
+    evaluate_and_write(robot, ds, *model, report);
     return 0;
   };
 }

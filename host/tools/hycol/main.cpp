@@ -14,6 +14,7 @@ Command register_capsules(CLI::App& app);
 Command register_pairs(CLI::App& app);
 Command register_sample(CLI::App& app);
 Command register_train(CLI::App& app);
+Command register_mirror(CLI::App& app);
 }  // namespace hycol::cli
 
 int main(int argc, char** argv) {
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   add(&register_pairs);
   add(&register_sample);
   add(&register_train);
+  add(&register_mirror);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
