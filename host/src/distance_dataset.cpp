@@ -39,10 +39,14 @@ Eigen::MatrixXd draw_queries(const JointSpaceProblem& p, const Eigen::MatrixXd& 
   std::mt19937_64 rng = chunk_generator(seed, stream);
   const Eigen::Index n = p.dimension();
   Eigen::MatrixXd q(n, static_cast<Eigen::Index>(count));
-  const auto near_count = static_cast<std::size_t>(std::llround(near_share * static_cast<double>(count)));
+  // Near and uniform rows interleave, so that every prefix of the set (a
+  // model that trains on the first N rows) has the same mix.
+  auto is_near = [near_share](std::size_t k) {
+    return std::floor(near_share * static_cast<double>(k + 1)) > std::floor(near_share * static_cast<double>(k));
+  };
   for (std::size_t k = 0; k < count; ++k) {
     const auto col = static_cast<Eigen::Index>(k);
-    if (k < near_count) {
+    if (is_near(k)) {
       const auto s = static_cast<Eigen::Index>(uniform01(rng) * static_cast<double>(surface.cols()));
       for (Eigen::Index i = 0; i < n; ++i) {
         const double x = surface(i, s) + sigma * normal(rng);

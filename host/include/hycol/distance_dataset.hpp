@@ -2,8 +2,8 @@
 // configurations split into training, validation and test sets, and d_S on a
 // regular grid over the whole range.
 //
-//   train, validation: half uniform in the range, half near S (a surface
-//                      point plus Gaussian noise), where accuracy matters;
+//   train, validation: mostly near S (a surface point plus Gaussian noise),
+//                      where accuracy matters, interleaved with uniform rows;
 //   test:              uniform only (the paper's lost-range denominator),
 //                      never used for training or for tuning the offset;
 //   grid:              for the Fourier baseline, the pictures and the
@@ -34,7 +34,7 @@ struct DatasetOptions {
   std::size_t train = 0;           // 0: 20,000 for n_R <= 2, 60,000 above
   std::size_t validation = 0;      // 0: 200,000 for n_R <= 2, 400,000 above
   std::size_t test = 1000000;
-  double near_share = 0.5;         // of train and validation
+  double near_share = 0.8;         // of train and validation, interleaved with uniform rows
   double near_sigma = 0.05;        // rad: noise around a surface point
   int grid_resolution = 0;         // nodes per joint; 0: 256 (2-D), 64 (3-D), 24 (4-D), 4096 (1-D)
   double tolerance = 1e-6;         // surface bisection

@@ -19,6 +19,11 @@ void add_sample_options(CLI::App& cmd, DatasetOptions& o) {
                  "Validation configurations, which tune the empirical offset (0: 200,000 / 400,000)")
       ->capture_default_str();
   cmd.add_option("--test", o.test, "Held-out test configurations, uniform in the range")->capture_default_str();
+  cmd.add_option("--near-share", o.near_share,
+                 "Share of training and validation configurations drawn near S (the rest uniform)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd.add_option("--near-sigma", o.near_sigma, "Spread of the configurations drawn near S (rad)")->capture_default_str();
   cmd.add_option("--grid", o.grid_resolution, "d_S grid nodes per joint (0: 256 for 2 joints, 64 for 3, 24 for 4)")
       ->capture_default_str();
   cmd.add_option("--tolerance", o.tolerance, "Surface bisection tolerance (rad)")->capture_default_str();
