@@ -10,8 +10,6 @@
 namespace hycol {
 
 namespace {
-constexpr int kMaxLayers = 8;
-constexpr int kMaxWidth = 256;
 
 // Range of cos (phase 0) or sin (phase π/2) over [lo, hi].
 void trig_interval(double lo, double hi, double phase, double* out_lo, double* out_hi) {
@@ -35,7 +33,7 @@ double tanh_slope(double z) {
 std::vector<int> parse_mlp_layers(const std::string& text, int dimension) {
   std::vector<int> layers;
   if (!text.empty() && text.back() == ',')
-    throw InputError("--model: '" + text + "': layer sizes are integers from 1 to " + std::to_string(kMaxWidth));
+    throw InputError("--model: '" + text + "': layer sizes are integers from 1 to " + std::to_string(kMlpMaxWidth));
   std::stringstream s(text);
   std::string item;
   while (std::getline(s, item, ',')) {
@@ -46,12 +44,12 @@ std::vector<int> parse_mlp_layers(const std::string& text, int dimension) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != item.size() || v < 1 || v > kMaxWidth)
-      throw InputError("--model: '" + text + "': layer sizes are integers from 1 to " + std::to_string(kMaxWidth));
+    if (used == 0 || used != item.size() || v < 1 || v > kMlpMaxWidth)
+      throw InputError("--model: '" + text + "': layer sizes are integers from 1 to " + std::to_string(kMlpMaxWidth));
     layers.push_back(v);
   }
-  if (layers.size() < 2 || layers.size() > kMaxLayers)
-    throw InputError("--model: '" + text + "': 2 to " + std::to_string(kMaxLayers) + " layer sizes");
+  if (layers.size() < 2 || layers.size() > kMlpMaxLayers)
+    throw InputError("--model: '" + text + "': 2 to " + std::to_string(kMlpMaxLayers) + " layer sizes");
   if (layers.front() != 2 * dimension)
     throw InputError("--model: '" + text + "': the input layer is [cos q, sin q], " + std::to_string(2 * dimension) +
                      " values for " + std::to_string(dimension) + " joints");
@@ -93,11 +91,9 @@ std::string Mlp::spec() const {
   return s;
 }
 
-double Mlp::evaluate(const double* q, double* gradient) const {
+void Mlp::forward(const double* q, Activations& act) const {
   const int n = dimension();
-  const std::size_t L = layers_.size() - 1;  // weight layers
-  // Activations of every layer are kept for the backward pass.
-  double act[kMaxLayers][kMaxWidth];
+  const std::size_t L = layers_.size() - 1;
   for (int i = 0; i < n; ++i) {
     act[0][i] = std::cos(q[i]);
     act[0][n + i] = std::sin(q[i]);
@@ -113,8 +109,17 @@ double Mlp::evaluate(const double* q, double* gradient) const {
       act[l + 1][o] = l + 1 < L ? std::tanh(z) : z;
     }
   }
+}
+
+double Mlp::evaluate(const double* q, double* gradient) const {
+  const int n = dimension();
+  const std::size_t L = layers_.size() - 1;  // weight layers
+  // Activations of every layer are kept for the backward pass.
+  Activations act;
+  forward(q, act);
+  const double* p = parameters_.data();
   if (gradient) {
-    double delta[kMaxWidth], next[kMaxWidth];
+    double delta[kMlpMaxWidth], next[kMlpMaxWidth];
     delta[0] = 1;
     for (std::size_t l = L; l-- > 0;) {
       const int in = layers_[l], out = layers_[l + 1];
@@ -132,25 +137,12 @@ double Mlp::evaluate(const double* q, double* gradient) const {
 }
 
 double Mlp::evaluate_parameter_gradient(const double* q, double* dp) const {
-  const int n = dimension();
-  const std::size_t L = layers_.size() - 1;
-  double act[kMaxLayers][kMaxWidth];
-  for (int i = 0; i < n; ++i) {
-    act[0][i] = std::cos(q[i]);
-    act[0][n + i] = std::sin(q[i]);
-  }
+  const std::size_t L = layers_.size() - 1;  // weight layers
+  // Activations of every layer are kept for the backward pass.
+  Activations act;
+  forward(q, act);
   const double* p = parameters_.data();
-  for (std::size_t l = 0; l < L; ++l) {
-    const int in = layers_[l], out = layers_[l + 1];
-    const double* W = p + offsets_[l];
-    const double* b = W + in * out;
-    for (int o = 0; o < out; ++o) {
-      double z = b[o];
-      for (int i = 0; i < in; ++i) z += W[o * in + i] * act[l][i];
-      act[l + 1][o] = l + 1 < L ? std::tanh(z) : z;
-    }
-  }
-  double delta[kMaxWidth], next[kMaxWidth];
+  double delta[kMlpMaxWidth], next[kMlpMaxWidth];
   delta[0] = 1;  // ∂y/∂z of the output layer
   for (std::size_t l = L; l-- > 0;) {
     const int in = layers_[l], out = layers_[l + 1];
@@ -177,8 +169,8 @@ double Mlp::lipschitz_bound(const double* center, double h) const {
   // the backward pass: |∂d̂/∂x| per feature, hence per joint.
   const int n = dimension();
   const std::size_t L = layers_.size() - 1;
-  double lo[kMaxLayers][kMaxWidth], hi[kMaxLayers][kMaxWidth];      // activations
-  double slo[kMaxLayers][kMaxWidth], shi[kMaxLayers][kMaxWidth];    // tanh slopes
+  double lo[kMlpMaxLayers][kMlpMaxWidth], hi[kMlpMaxLayers][kMlpMaxWidth];      // activations
+  double slo[kMlpMaxLayers][kMlpMaxWidth], shi[kMlpMaxLayers][kMlpMaxWidth];    // tanh slopes
   for (int i = 0; i < n; ++i) {
     trig_interval(center[i] - h, center[i] + h, 0.0, &lo[0][i], &hi[0][i]);
     trig_interval(center[i] - h, center[i] + h, M_PI / 2, &lo[0][n + i], &hi[0][n + i]);
@@ -203,7 +195,7 @@ double Mlp::lipschitz_bound(const double* center, double h) const {
     }
   }
   // Backward: interval of ∂y/∂a_l.
-  double glo[kMaxWidth], ghi[kMaxWidth], nlo[kMaxWidth], nhi[kMaxWidth];
+  double glo[kMlpMaxWidth], ghi[kMlpMaxWidth], nlo[kMlpMaxWidth], nhi[kMlpMaxWidth];
   glo[0] = ghi[0] = 1;
   for (std::size_t l = L; l-- > 0;) {
     const int in = layers_[l], out = layers_[l + 1];

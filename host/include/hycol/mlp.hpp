@@ -16,6 +16,9 @@
 
 namespace hycol {
 
+constexpr int kMlpMaxLayers = 8;
+constexpr int kMlpMaxWidth = 256;
+
 // "4,20,1" for a pair with `dimension` joints: sizes >= 1, first 2 * dimension,
 // last 1, at most 8 layers of at most 256 units. InputError naming --model.
 std::vector<int> parse_mlp_layers(const std::string& text, int dimension);
@@ -56,6 +59,8 @@ class Mlp final : public DistanceModel {
   int widest_ = 0;
   double lipschitz_global_ = 0;
   double spectral_bound() const;
+  using Activations = double[kMlpMaxLayers][kMlpMaxWidth];
+  void forward(const double* q, Activations& act) const;  // every layer's output
 };
 
 }  // namespace hycol
