@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <regex>
+#include <cstdlib>
 #include <sstream>
 
 #include "hycol/atomic_file.hpp"
@@ -53,9 +53,17 @@ NpyArray decode_npy(const std::string& bytes, const std::string& what) {
   const std::string header = bytes.substr(10, length);
   if (header.find("'descr': '<f8'") == std::string::npos) throw fail("dtype is not '<f8'");
   if (header.find("'fortran_order': False") == std::string::npos) throw fail("not C order");
-  std::smatch m;
-  if (!std::regex_search(header, m, std::regex(R"('shape': \((\d+), (\d+)\))"))) throw fail("shape is not 2-D");
-  const auto rows = static_cast<Eigen::Index>(std::stoll(m[1])), cols = static_cast<Eigen::Index>(std::stoll(m[2]));
+  // 'shape': (ROWS, COLS): two decimal integers.
+  const std::size_t at = header.find("'shape': (");
+  if (at == std::string::npos) throw fail("no shape");
+  const char* p = header.c_str() + at + 10;
+  char* end = nullptr;
+  const long long r = std::strtoll(p, &end, 10);
+  if (end == p || end[0] != ',' || end[1] != ' ') throw fail("shape is not 2-D");
+  p = end + 2;
+  const long long c = std::strtoll(p, &end, 10);
+  if (end == p || end[0] != ')' || r < 0 || c < 0) throw fail("shape is not 2-D");
+  const auto rows = static_cast<Eigen::Index>(r), cols = static_cast<Eigen::Index>(c);
   const std::size_t payload = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols) * sizeof(double);
   if (bytes.size() != 10 + length + payload)
     throw fail("size " + std::to_string(bytes.size()) + " bytes does not match shape (" + std::to_string(rows) + ", " +
