@@ -133,7 +133,28 @@ double SvmModel::evaluate(const double* q, double* gradient) const {
   return value - rho_;
 }
 
-double SvmModel::lipschitz_bound(const double* /*center*/, double /*half_width*/) const { return lipschitz_; }
+double SvmModel::lipschitz_bound(const double* center, double half_width) const {
+  // Over the box, x(q) stays within ρ = h√n of x(centre) (x is 1-Lipschitz),
+  // so |x − x_i| lies in [r_i − ρ, r_i + ρ]. The kernel's slope 2γ r e^{−γr²}
+  // rises up to r* = 1/√(2γ) and falls after: its largest value on that
+  // interval bounds support vector i's share. Far vectors count for nothing,
+  // which is what makes this useful where the global bound is not.
+  const int n = dimension_;
+  const Eigen::Index features_count = 2 * static_cast<Eigen::Index>(n);
+  Eigen::VectorXd x(features_count);
+  features(center, n, x.data());
+  const double rho = half_width * std::sqrt(static_cast<double>(n));
+  const double r_star = 1 / std::sqrt(2 * gamma_);
+  auto slope = [&](double r) { return 2 * gamma_ * r * std::exp(-gamma_ * r * r); };
+  double bound = 0;
+  for (Eigen::Index i = 0; i < support_.cols(); ++i) {
+    const double r = (x - support_.col(i)).norm();
+    const double lo = std::max(0.0, r - rho), hi = r + rho;
+    const double steepest = lo <= r_star && r_star <= hi ? slope(r_star) : hi < r_star ? slope(hi) : slope(lo);
+    bound += std::abs(coefficients_[i]) * steepest;
+  }
+  return std::min(bound, lipschitz_);
+}
 
 SvmModel fit_svm(const DistanceSet& train, const SvmOptions& options) {
   const Eigen::Index m = options.max_train < static_cast<std::size_t>(train.size())

@@ -135,6 +135,39 @@ TEST(SvmModel, LipschitzBoundCoversObservedGradients) {
   }
 }
 
+// On small boxes the bound only counts the support vectors near the box: it
+// still covers every gradient in the box and is far below the global bound.
+TEST(SvmModel, BoxBoundCoversTheBoxAndIsTighter) {
+  // A narrow kernel, as the CLI uses on distance fields (gamma 10).
+  SvmOptions narrow;
+  narrow.gamma = 10;
+  const SvmModel sharp = fit_svm(random_set(2, 1500, 8, two_joint_target), narrow);
+  for (const SvmModel* model : {&sharp}) {
+    const int n = model->dimension();
+    const Eigen::MatrixXd centers = random_configurations(n, 200, 21);
+    const Eigen::VectorXd global_center = Eigen::VectorXd::Zero(n);
+    const double global = model->lipschitz_bound(global_center.data(), kPi);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    double tightest = global;
+    for (double h : {0.3, 0.03}) {
+      for (Eigen::Index k = 0; k < centers.cols(); ++k) {
+        const double bound = model->lipschitz_bound(centers.col(k).data(), h);
+        EXPECT_LE(bound, global);
+        tightest = std::min(tightest, bound);
+        for (int t = 0; t < 20; ++t) {
+          Eigen::VectorXd q = centers.col(k);
+          for (int i = 0; i < n; ++i) q[i] += h * u(rng);
+          Eigen::VectorXd gradient;
+          evaluate(*model, q, &gradient);
+          EXPECT_LE(gradient.norm(), bound * (1 + 1e-12)) << "n_R " << n << " h " << h;
+        }
+      }
+    }
+    EXPECT_LT(tightest, 0.8 * global) << "n_R " << n;
+  }
+}
+
 TEST(SvmModel, PeriodicInEveryJoint) {
   for (const SvmModel* model : {&two_joint_model(), &three_joint_model()}) {
     const int n = model->dimension();

@@ -38,8 +38,9 @@ class SvmModel final : public DistanceModel {
 
   int dimension() const override { return dimension_; }
   double evaluate(const double* q, double* gradient) const override;
-  // Global bound, independent of the box: Σ|α_i| · √(2γ) · e^{−1/2} (the
-  // steepest slope of exp(−γ r²)) times 1 (x(q) is 1-Lipschitz).
+  // Over the box: Σ|α_i| times the steepest slope of exp(−γ r²) over the
+  // distances the box allows to x_i, never above the global bound
+  // Σ|α_i| · √(2γ) · e^{−1/2} (x(q) is 1-Lipschitz).
   double lipschitz_bound(const double* center, double half_width) const override;
 
   std::string kind() const override { return "svm"; }
