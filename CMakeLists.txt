@@ -16,6 +16,7 @@ include(HycolCompilerOptions)
 
 if(HYCOL_BUILD_HOST)
   include(HycolHostDeps)
+  add_subdirectory(firmware)
   add_subdirectory(host)
   if(HYCOL_BUILD_TESTS)
     enable_testing()

@@ -1,0 +1,54 @@
+/* Joint-space distance network, float path (#5 groundwork).
+ *
+ * The network of host/include/hycol/mlp.hpp: tanh hidden layers on the
+ * features [cos q, sin q] (cosines first), one linear output, and its
+ * gradient with respect to q. Parameters are the host's flat vector, layer
+ * by layer: weights (out x in, row-major), then biases.
+ *
+ * Freestanding C11: no heap, no recursion, loops bounded by the limits below;
+ * scratch lives on the caller's stack (about 2 * HYCOL_MLP_MAX_LAYERS *
+ * HYCOL_MLP_MAX_WIDTH floats). Every call checks its inputs and returns a
+ * named negative code instead of writing a NaN.
+ */
+#ifndef HYCOL_MLP_H
+#define HYCOL_MLP_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HYCOL_MLP_MAX_LAYERS 6  /* layer sizes, input and output included */
+#define HYCOL_MLP_MAX_WIDTH 64
+#define HYCOL_MLP_MAX_JOINTS 4
+
+enum {
+  HYCOL_MLP_OK = 0,
+  HYCOL_MLP_ERROR_ARGUMENT = -1,   /* a null pointer */
+  HYCOL_MLP_ERROR_SHAPE = -2,      /* layer sizes outside the limits, input not 2 n, output not 1 */
+  HYCOL_MLP_ERROR_INPUT = -3,      /* a joint position that is not finite or beyond ±HYCOL_MLP_MAX_ANGLE */
+  HYCOL_MLP_ERROR_NUMERIC = -4     /* a non-finite result (corrupt parameters) */
+};
+
+#define HYCOL_MLP_MAX_ANGLE 1000.0f /* rad: beyond this float cos/sin lose their meaning */
+
+typedef struct {
+  uint8_t layer_count;                 /* entries of sizes[], 2..HYCOL_MLP_MAX_LAYERS */
+  uint16_t sizes[HYCOL_MLP_MAX_LAYERS];
+  const float* parameters;             /* hycol_mlp_parameter_count(sizes) values */
+} hycol_mlp_f32;
+
+/* Parameters a shape needs, or 0 when the shape is invalid. */
+uint32_t hycol_mlp_parameter_count(const hycol_mlp_f32* net);
+
+/* d̂(q) into *distance and, when gradient is not null, ∂d̂/∂q (n = sizes[0] / 2
+ * values). Returns HYCOL_MLP_OK or a negative code; outputs are untouched
+ * on error. */
+int32_t hycol_mlp_f32_evaluate(const hycol_mlp_f32* net, const float* q, float* distance, float* gradient);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HYCOL_MLP_H */

@@ -1,0 +1,75 @@
+#include "hycol/mlp.h"
+
+#include <math.h>
+
+static int shape_ok(const hycol_mlp_f32* net) {
+  if (net->layer_count < 2u || net->layer_count > HYCOL_MLP_MAX_LAYERS) return 0;
+  for (uint8_t l = 0; l < net->layer_count; ++l)
+    if (net->sizes[l] < 1u || net->sizes[l] > HYCOL_MLP_MAX_WIDTH) return 0;
+  if (net->sizes[0] % 2u != 0u || net->sizes[0] / 2u > HYCOL_MLP_MAX_JOINTS) return 0;
+  return net->sizes[net->layer_count - 1u] == 1u;
+}
+
+uint32_t hycol_mlp_parameter_count(const hycol_mlp_f32* net) {
+  if (net == 0 || !shape_ok(net)) return 0u;
+  uint32_t count = 0u;
+  for (uint8_t l = 0; l + 1u < net->layer_count; ++l)
+    count += (uint32_t)net->sizes[l] * net->sizes[l + 1u] + net->sizes[l + 1u];
+  return count;
+}
+
+int32_t hycol_mlp_f32_evaluate(const hycol_mlp_f32* net, const float* q, float* distance, float* gradient) {
+  if (net == 0 || q == 0 || distance == 0 || net->parameters == 0) return HYCOL_MLP_ERROR_ARGUMENT;
+  if (!shape_ok(net)) return HYCOL_MLP_ERROR_SHAPE;
+  const uint16_t n = (uint16_t)(net->sizes[0] / 2u);
+  for (uint16_t i = 0; i < n; ++i)
+    if (!(q[i] >= -HYCOL_MLP_MAX_ANGLE && q[i] <= HYCOL_MLP_MAX_ANGLE)) return HYCOL_MLP_ERROR_INPUT;
+
+  /* Every layer's output is kept for the backward pass. */
+  float act[HYCOL_MLP_MAX_LAYERS][HYCOL_MLP_MAX_WIDTH];
+  for (uint16_t i = 0; i < n; ++i) {
+    act[0][i] = cosf(q[i]);
+    act[0][n + i] = sinf(q[i]);
+  }
+  const uint8_t weight_layers = (uint8_t)(net->layer_count - 1u);
+  const float* p = net->parameters;
+  uint32_t offsets[HYCOL_MLP_MAX_LAYERS];
+  uint32_t at = 0u;
+  for (uint8_t l = 0; l < weight_layers; ++l) {
+    const uint16_t in = net->sizes[l], out = net->sizes[l + 1u];
+    offsets[l] = at;
+    const float* w = p + at;
+    const float* b = w + (uint32_t)in * out;
+    for (uint16_t o = 0; o < out; ++o) {
+      float z = b[o];
+      for (uint16_t i = 0; i < in; ++i) z += w[(uint32_t)o * in + i] * act[l][i];
+      act[l + 1u][o] = (l + 1u < weight_layers) ? tanhf(z) : z;
+    }
+    at += (uint32_t)in * out + out;
+  }
+  const float y = act[weight_layers][0];
+  if (!isfinite(y)) return HYCOL_MLP_ERROR_NUMERIC;
+
+  if (gradient != 0) {
+    float delta[HYCOL_MLP_MAX_WIDTH], next[HYCOL_MLP_MAX_WIDTH];
+    delta[0] = 1.0f;
+    for (uint8_t l = weight_layers; l-- > 0u;) {
+      const uint16_t in = net->sizes[l], out = net->sizes[l + 1u];
+      const float* w = p + offsets[l];
+      for (uint16_t i = 0; i < in; ++i) {
+        float s = 0.0f;
+        for (uint16_t o = 0; o < out; ++o) s += w[(uint32_t)o * in + i] * delta[o];
+        next[i] = (l > 0u) ? s * (1.0f - act[l][i] * act[l][i]) : s;
+      }
+      for (uint16_t i = 0; i < in; ++i) delta[i] = next[i];
+    }
+    float g[HYCOL_MLP_MAX_JOINTS];
+    for (uint16_t i = 0; i < n; ++i) {
+      g[i] = -act[0][n + i] * delta[i] + act[0][i] * delta[n + i];
+      if (!isfinite(g[i])) return HYCOL_MLP_ERROR_NUMERIC;
+    }
+    for (uint16_t i = 0; i < n; ++i) gradient[i] = g[i];
+  }
+  *distance = y;
+  return HYCOL_MLP_OK;
+}
