@@ -91,19 +91,8 @@ Command register_mirror(CLI::App& app) {
     }
     const Mlp model = mirrored(source_model, entry->signs);
 
-    ProgressReporter progress;
-    JointSpaceDataset ds;
     double sample_seconds = 0;
-    if (std::filesystem::exists(args->dir + "/dataset.json")) {
-      ds = load_dataset(args->dir, robot);
-      if (ds.problem.pair != problem.pair)
-        throw InputError(args->dir + "/dataset.json: pair: holds " + ds.problem.pair + ", not " + problem.pair);
-    } else {
-      ds = build_dataset(robot, problem, args->dataset, std::ref(progress));
-      save_dataset(args->dir, ds);
-      sample_seconds = ds.seconds_sampling + ds.seconds_labelling;
-      print_dataset_summary(ds, args->dir);
-    }
+    const JointSpaceDataset ds = dataset_in(robot, problem, args->dir, args->dataset, false, &sample_seconds);
     const double source_offset = saved.value("offset_empirical", 0.0);
     const double source_certified = saved.value("offset_certified", 0.0);
     const Classification with_source = classify(model, ds.test, source_offset, args->dataset.threads);

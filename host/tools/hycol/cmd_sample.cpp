@@ -1,10 +1,13 @@
 // hycol sample ROBOT --pair NAME -o DIR [--points N] [--seed S] [--test N] ...
 // The d_S dataset of one pair: collision-surface samples, labelled training,
 // validation and test configurations, d_S on a grid (docs/joint-space.md).
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 
 #include "cli_common.hpp"
 #include "hycol/distance_dataset.hpp"
+#include "hycol/error.hpp"
 #include "sample_options.hpp"
 
 namespace hycol::cli {
@@ -48,6 +51,24 @@ void print_dataset_summary(const JointSpaceDataset& ds, const std::string& dir) 
               100.0 * static_cast<double>(count_colliding(ds.test)) / static_cast<double>(ds.test.size()),
               static_cast<long long>(ds.grid.values.size()), ds.seconds_labelling);
   if (!dir.empty()) std::printf("wrote %s\n", dir.c_str());
+}
+
+JointSpaceDataset dataset_in(const Robot& robot, const JointSpaceProblem& problem, const std::string& dir,
+                             const DatasetOptions& options, bool resample, double* sample_seconds) {
+  *sample_seconds = 0;
+  if (!resample && std::filesystem::exists(dir + "/dataset.json")) {
+    JointSpaceDataset ds = load_dataset(dir, robot);
+    if (ds.problem.pair != problem.pair)
+      throw InputError(dir + "/dataset.json: pair: holds " + ds.problem.pair + ", not " + problem.pair);
+    return ds;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  ProgressReporter progress;
+  JointSpaceDataset ds = build_dataset(robot, problem, options, std::ref(progress));
+  save_dataset(dir, ds);
+  *sample_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  print_dataset_summary(ds, dir);
+  return ds;
 }
 
 Command register_sample(CLI::App& app) {

@@ -236,21 +236,9 @@ Command register_train(CLI::App& app) {
       layers = parse_mlp_layers(args->model, problem.dimension());
     }
 
-    ProgressReporter progress;
-    JointSpaceDataset ds;
     double sample_seconds = 0;
-    const bool have = std::filesystem::exists(args->dir + "/dataset.json");
-    if (have && !args->resample) {
-      ds = load_dataset(args->dir, robot);
-      if (ds.problem.pair != problem.pair)
-        throw InputError(args->dir + "/dataset.json: pair: holds " + ds.problem.pair + ", not " + problem.pair);
-    } else {
-      const auto t0 = Clock::now();
-      ds = build_dataset(robot, problem, args->dataset, std::ref(progress));
-      save_dataset(args->dir, ds);
-      sample_seconds = since(t0);
-      print_dataset_summary(ds, args->dir);
-    }
+    const JointSpaceDataset ds = dataset_in(robot, problem, args->dir, args->dataset, args->resample, &sample_seconds);
+    ProgressReporter progress;
     const unsigned threads = args->dataset.threads;
     args->mlp.seed = args->dataset.seed;
     args->mlp.threads = threads;
