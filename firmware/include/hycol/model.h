@@ -152,6 +152,7 @@ typedef struct {
   /* scratch: frame placements, capsules in the world */
   float frame_r[HYCOL_MAX_FRAMES][9];
   float frame_p[HYCOL_MAX_FRAMES][3];
+  float frame_axis[HYCOL_MAX_FRAMES][3];   /* the frame's joint axis in the world */
   float capsule_a[HYCOL_MAX_CAPSULES][3];
   float capsule_b[HYCOL_MAX_CAPSULES][3];
 } hycol_data_f32;
@@ -279,6 +280,7 @@ typedef struct {
   uint32_t faults[HYCOL_FAULT_KINDS];
   int32_t frame_r[HYCOL_MAX_FRAMES][9];               /* Q30 */
   int32_t frame_p[HYCOL_MAX_FRAMES][3];               /* Q27 m */
+  int32_t frame_axis[HYCOL_MAX_FRAMES][3];            /* Q30 */
   int32_t capsule_a[HYCOL_MAX_CAPSULES][3];           /* Q27 m */
   int32_t capsule_b[HYCOL_MAX_CAPSULES][3];
 } hycol_data_q;

@@ -1,0 +1,425 @@
+/* The hybrid model in float: FK, capsule pairs, joint-space pairs, safety
+ * torque. See hycol/model.h for the conventions; the capsule code mirrors
+ * host/include/hycol/capsule_distance_impl.hpp branch for branch. */
+#include <float.h>
+#include <math.h>
+
+#include "crc_stream.h"
+#include "hycol/fast_math_f32.h"
+#include "hycol/model.h"
+
+/* ------------------------------------------------------------ checking */
+
+static uint32_t crc_f32(uint32_t crc, float v) {
+  uint32_t bits;
+  memcpy(&bits, &v, sizeof bits);
+  return crc_u32(crc, bits);
+}
+
+static uint32_t crc_f32s(uint32_t crc, const float* v, uint32_t count) {
+  for (uint32_t i = 0; i < count; ++i) crc = crc_f32(crc, v[i]);
+  return crc;
+}
+
+static uint32_t crc_gains(uint32_t crc, const hycol_gains_f32* g) {
+  crc = crc_f32(crc, g->d0);
+  crc = crc_f32(crc, g->ke);
+  return crc_f32(crc, g->kv);
+}
+
+uint32_t hycol_model_f32_crc32(const hycol_model_f32* m) {
+  if (m == 0) return 0u;
+  uint32_t crc = 0u;
+  crc = crc_u8(crc, m->joint_count);
+  crc = crc_u8(crc, m->frame_count);
+  crc = crc_u8(crc, m->capsule_count);
+  crc = crc_u8(crc, m->capsule_pair_count);
+  crc = crc_u8(crc, m->network_count);
+  crc = crc_u8(crc, m->joint_space_pair_count);
+  for (uint32_t i = 0; m->frames != 0 && i < m->frame_count && i < HYCOL_MAX_FRAMES; ++i) {
+    const hycol_frame_f32* f = &m->frames[i];
+    crc = crc_u8(crc, f->parent);
+    crc = crc_u8(crc, f->joint);
+    crc = crc_f32s(crc, f->origin, 3u);
+    crc = crc_f32s(crc, f->a, 9u);
+    crc = crc_f32s(crc, f->b, 9u);
+    crc = crc_f32s(crc, f->c, 9u);
+    crc = crc_f32s(crc, f->axis, 3u);
+  }
+  for (uint32_t i = 0; m->capsules != 0 && i < m->capsule_count && i < HYCOL_MAX_CAPSULES; ++i) {
+    const hycol_capsule_f32* c = &m->capsules[i];
+    crc = crc_u8(crc, c->frame);
+    crc = crc_f32s(crc, c->a, 3u);
+    crc = crc_f32s(crc, c->b, 3u);
+    crc = crc_f32(crc, c->radius);
+  }
+  for (uint32_t i = 0; m->capsule_pairs != 0 && i < m->capsule_pair_count && i < HYCOL_MAX_CAPSULE_PAIRS; ++i) {
+    crc = crc_u8(crc, m->capsule_pairs[i].capsule_a);
+    crc = crc_u8(crc, m->capsule_pairs[i].capsule_b);
+  }
+  for (uint32_t i = 0; m->networks != 0 && i < m->network_count && i < HYCOL_MAX_NETWORKS; ++i) {
+    const hycol_mlp_f32* n = &m->networks[i];
+    crc = crc_u8(crc, n->layer_count);
+    for (uint32_t l = 0; l < n->layer_count && l < HYCOL_MLP_MAX_LAYERS; ++l) crc = crc_u16(crc, n->sizes[l]);
+    if (n->parameters != 0) crc = crc_f32s(crc, n->parameters, hycol_mlp_parameter_count(n));
+  }
+  for (uint32_t i = 0; m->joint_space_pairs != 0 && i < m->joint_space_pair_count && i < HYCOL_MAX_JOINT_SPACE_PAIRS;
+       ++i) {
+    const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[i];
+    crc = crc_u8(crc, p->network);
+    crc = crc_u8(crc, p->joint_count);
+    for (uint32_t k = 0; k < p->joint_count && k < HYCOL_MLP_MAX_JOINTS; ++k) crc = crc_u8(crc, p->joints[k]);
+    for (uint32_t k = 0; k < p->joint_count && k < HYCOL_MLP_MAX_JOINTS; ++k) crc = crc_u8(crc, (uint8_t)p->signs[k]);
+    crc = crc_f32(crc, p->offset);
+  }
+  crc = crc_gains(crc, &m->capsule_gains);
+  crc = crc_gains(crc, &m->joint_space_gains);
+  if (m->torque_limit != 0) crc = crc_f32s(crc, m->torque_limit, m->joint_count);
+  for (uint32_t i = 0; m->joint_names != 0 && i < m->joint_count; ++i) crc = crc_string(crc, m->joint_names[i]);
+  const uint32_t pairs = (uint32_t)m->capsule_pair_count + m->joint_space_pair_count;
+  for (uint32_t i = 0; m->pair_names != 0 && i < pairs; ++i) crc = crc_string(crc, m->pair_names[i]);
+  return crc;
+}
+
+static int finite_nonnegative(float x) { return isfinite(x) && x >= 0.0f; }
+
+static int frame_depth_ok(const hycol_model_f32* m, uint32_t frame) {
+  uint32_t depth = 0;
+  while (frame != HYCOL_ROOT_FRAME) {
+    if (++depth > HYCOL_MAX_DEPTH) return 0;
+    frame = m->frames[frame].parent;
+  }
+  return 1;
+}
+
+int32_t hycol_model_f32_check(const hycol_model_f32* m) {
+  if (m == 0 || m->info == 0) return HYCOL_ERROR_ARGUMENT;
+  if (m->joint_count < 1u || m->joint_count > HYCOL_MAX_JOINTS || m->frame_count > HYCOL_MAX_FRAMES ||
+      m->capsule_count > HYCOL_MAX_CAPSULES || m->capsule_pair_count > HYCOL_MAX_CAPSULE_PAIRS ||
+      m->network_count > HYCOL_MAX_NETWORKS || m->joint_space_pair_count > HYCOL_MAX_JOINT_SPACE_PAIRS)
+    return HYCOL_ERROR_MODEL;
+  if (m->joint_names == 0 || m->pair_names == 0 || m->torque_limit == 0) return HYCOL_ERROR_MODEL;
+  if ((m->frame_count > 0u && m->frames == 0) || (m->capsule_count > 0u && m->capsules == 0) ||
+      (m->capsule_pair_count > 0u && m->capsule_pairs == 0) || (m->network_count > 0u && m->networks == 0) ||
+      (m->joint_space_pair_count > 0u && m->joint_space_pairs == 0))
+    return HYCOL_ERROR_MODEL;
+  for (uint32_t i = 0; i < m->frame_count; ++i) {
+    const hycol_frame_f32* f = &m->frames[i];
+    if ((f->parent != HYCOL_ROOT_FRAME && f->parent >= i) || f->joint >= m->joint_count) return HYCOL_ERROR_MODEL;
+    if (!frame_depth_ok(m, i)) return HYCOL_ERROR_MODEL;
+  }
+  for (uint32_t i = 0; i < m->capsule_count; ++i) {
+    const hycol_capsule_f32* c = &m->capsules[i];
+    if (c->frame != HYCOL_ROOT_FRAME && c->frame >= m->frame_count) return HYCOL_ERROR_MODEL;
+    if (!finite_nonnegative(c->radius)) return HYCOL_ERROR_MODEL;
+  }
+  for (uint32_t i = 0; i < m->capsule_pair_count; ++i)
+    if (m->capsule_pairs[i].capsule_a >= m->capsule_count || m->capsule_pairs[i].capsule_b >= m->capsule_count)
+      return HYCOL_ERROR_MODEL;
+  for (uint32_t i = 0; i < m->network_count; ++i)
+    if (m->networks[i].parameters == 0 || hycol_mlp_parameter_count(&m->networks[i]) == 0u) return HYCOL_ERROR_MODEL;
+  for (uint32_t i = 0; i < m->joint_space_pair_count; ++i) {
+    const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[i];
+    if (p->network >= m->network_count) return HYCOL_ERROR_MODEL;
+    if (p->joint_count < 1u || p->joint_count > HYCOL_MLP_MAX_JOINTS ||
+        m->networks[p->network].sizes[0] != 2u * p->joint_count)
+      return HYCOL_ERROR_MODEL;
+    for (uint32_t k = 0; k < p->joint_count; ++k)
+      if (p->joints[k] >= m->joint_count || (p->signs[k] != 1 && p->signs[k] != -1)) return HYCOL_ERROR_MODEL;
+    if (!isfinite(p->offset)) return HYCOL_ERROR_MODEL;
+  }
+  const hycol_gains_f32* gains[2] = {&m->capsule_gains, &m->joint_space_gains};
+  for (uint32_t i = 0; i < 2u; ++i)
+    if (!finite_nonnegative(gains[i]->d0) || !finite_nonnegative(gains[i]->ke) || !finite_nonnegative(gains[i]->kv))
+      return HYCOL_ERROR_MODEL;
+  for (uint32_t j = 0; j < m->joint_count; ++j)
+    if (!(isfinite(m->torque_limit[j]) && m->torque_limit[j] > 0.0f)) return HYCOL_ERROR_MODEL;
+  if (hycol_model_f32_crc32(m) != m->info->crc32_f32) return HYCOL_ERROR_CHECKSUM;
+  return HYCOL_OK;
+}
+
+void hycol_data_f32_init(hycol_data_f32* data) {
+  if (data != 0) memset(data, 0, sizeof *data);
+}
+
+/* ------------------------------------------------------------ geometry */
+
+static float dot3(const float* a, const float* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void cross3(const float* a, const float* b, float* out) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static float clamp01(float x) { return x < 0.0f ? 0.0f : (x > 1.0f ? 1.0f : x); }
+
+/* R v + p with R row-major. */
+static void transform(const float* r, const float* p, const float* v, float* out) {
+  for (uint32_t i = 0; i < 3u; ++i) out[i] = r[3u * i] * v[0] + r[3u * i + 1u] * v[1] + r[3u * i + 2u] * v[2] + p[i];
+}
+
+static void forward_kinematics(const hycol_model_f32* m, hycol_data_f32* d, const float* q) {
+  static const float identity[9] = {1.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f, 0.0f, 1.0f};
+  static const float zero[3] = {0.0f, 0.0f, 0.0f};
+  for (uint32_t i = 0; i < m->frame_count; ++i) {
+    const hycol_frame_f32* f = &m->frames[i];
+    const float* rp = f->parent == HYCOL_ROOT_FRAME ? identity : d->frame_r[f->parent];
+    const float* pp = f->parent == HYCOL_ROOT_FRAME ? zero : d->frame_p[f->parent];
+    float s, c;
+    hycol_sincosf(q[f->joint], &s, &c);
+    const float one_minus_c = 1.0f - c;
+    float local[9];
+    for (uint32_t k = 0; k < 9u; ++k) local[k] = f->a[k] + s * f->b[k] + one_minus_c * f->c[k];
+    float* r = d->frame_r[i];
+    for (uint32_t row = 0; row < 3u; ++row)
+      for (uint32_t col = 0; col < 3u; ++col)
+        r[3u * row + col] = rp[3u * row] * local[col] + rp[3u * row + 1u] * local[3u + col] +
+                            rp[3u * row + 2u] * local[6u + col];
+    transform(rp, pp, f->origin, d->frame_p[i]);
+    for (uint32_t row = 0; row < 3u; ++row)
+      d->frame_axis[i][row] = r[3u * row] * f->axis[0] + r[3u * row + 1u] * f->axis[1] + r[3u * row + 2u] * f->axis[2];
+  }
+}
+
+static void place_capsules(const hycol_model_f32* m, hycol_data_f32* d) {
+  for (uint32_t i = 0; i < m->capsule_count; ++i) {
+    const hycol_capsule_f32* c = &m->capsules[i];
+    if (c->frame == HYCOL_ROOT_FRAME) {
+      for (uint32_t k = 0; k < 3u; ++k) {
+        d->capsule_a[i][k] = c->a[k];
+        d->capsule_b[i][k] = c->b[k];
+      }
+    } else {
+      transform(d->frame_r[c->frame], d->frame_p[c->frame], c->a, d->capsule_a[i]);
+      transform(d->frame_r[c->frame], d->frame_p[c->frame], c->b, d->capsule_b[i]);
+    }
+  }
+}
+
+/* Squared-length floor under which a segment is a point: sqrt(FLT_MIN) / FLT_EPSILON. */
+#define TINY_SQUARED_LENGTH 9.0949470e-13f
+#define SQRT_FLT_MIN 1.0842022e-19f
+
+/* Closest points of segments [p0, p1] and [q0, q1] (see the host reference). */
+static void closest_points(const float* p0, const float* p1, const float* q0, const float* q1, float* s1, float* s2) {
+  const float eps = FLT_EPSILON;
+  const float parallel = 8.0f * eps;
+  float d1[3], d2[3], r[3];
+  for (uint32_t k = 0; k < 3u; ++k) {
+    d1[k] = p1[k] - p0[k];
+    d2[k] = q1[k] - q0[k];
+    r[k] = p0[k] - q0[k];
+  }
+  const float a = dot3(d1, d1), e = dot3(d2, d2);
+  const int point1 = a <= TINY_SQUARED_LENGTH || a <= eps * eps * e;
+  const int point2 = e <= TINY_SQUARED_LENGTH || e <= eps * eps * a;
+  float t1 = 0.0f, t2 = 0.0f;
+  if (point1 && point2) {
+    /* both points */
+  } else if (point1) {
+    t2 = clamp01(dot3(d2, r) / e);
+  } else if (point2) {
+    t1 = clamp01(-dot3(d1, r) / a);
+  } else {
+    const float b = dot3(d1, d2), c = dot3(d1, r), f = dot3(d2, r);
+    float n[3];
+    cross3(d1, d2, n);
+    const float nn = dot3(n, n);
+    if (nn > parallel * parallel * a * e) {
+      const float minus_r[3] = {-r[0], -r[1], -r[2]};
+      float x[3];
+      cross3(minus_r, d2, x);
+      t1 = clamp01(dot3(x, n) / nn);
+      t2 = (b * t1 + f) / e;
+      if (t2 < 0.0f) {
+        t2 = 0.0f;
+        t1 = clamp01(-c / a);
+      } else if (t2 > 1.0f) {
+        t2 = 1.0f;
+        t1 = clamp01((b - c) / a);
+      }
+    } else {
+      const float u0 = -c / a, u1 = (b - c) / a;
+      const float lo = u0 < u1 ? u0 : u1, hi = u0 < u1 ? u1 : u0;
+      const float from = lo > 0.0f ? lo : 0.0f, to = hi < 1.0f ? hi : 1.0f;
+      t1 = clamp01((from + to) / 2.0f);
+      t2 = clamp01((b * t1 + f) / e);
+    }
+  }
+  for (uint32_t k = 0; k < 3u; ++k) {
+    s1[k] = p0[k] + t1 * d1[k];
+    s2[k] = q0[k] + t2 * d2[k];
+  }
+}
+
+/* u x e_k / |u x e_k|, e_k the axis of the smallest |u_k|. */
+static void perpendicular(const float* u, float* out) {
+  uint32_t k = 0;
+  if (fabsf(u[1]) < fabsf(u[k])) k = 1;
+  if (fabsf(u[2]) < fabsf(u[k])) k = 2;
+  float e[3] = {0.0f, 0.0f, 0.0f};
+  e[k] = 1.0f;
+  cross3(u, e, out);
+  const float norm = sqrtf(dot3(out, out));
+  for (uint32_t i = 0; i < 3u; ++i) out[i] /= norm;
+}
+
+static float max_abs3(const float* v, float m) {
+  for (uint32_t k = 0; k < 3u; ++k) m = fmaxf(m, fabsf(v[k]));
+  return m;
+}
+
+static void capsule_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t pair) {
+  const uint32_t ia = m->capsule_pairs[pair].capsule_a, ib = m->capsule_pairs[pair].capsule_b;
+  const float *a0 = d->capsule_a[ia], *a1 = d->capsule_b[ia], *b0 = d->capsule_a[ib], *b1 = d->capsule_b[ib];
+  float s1[3], s2[3], diff[3];
+  closest_points(a0, a1, b0, b1, s1, s2);
+  for (uint32_t k = 0; k < 3u; ++k) diff[k] = s2[k] - s1[k];
+  const float dist = sqrtf(dot3(diff, diff));
+  float scale = max_abs3(a0, 0.0f);
+  scale = max_abs3(a1, scale);
+  scale = max_abs3(b0, scale);
+  scale = max_abs3(b1, scale);
+  const float threshold = fmaxf(4.0f * FLT_EPSILON * scale, SQRT_FLT_MIN);
+  float* n = d->normal[pair];
+  if (dist > threshold) {
+    for (uint32_t k = 0; k < 3u; ++k) n[k] = diff[k] / dist;
+  } else {
+    float d1[3], d2[3], x[3];
+    for (uint32_t k = 0; k < 3u; ++k) {
+      d1[k] = a1[k] - a0[k];
+      d2[k] = b1[k] - b0[k];
+    }
+    const float la = dot3(d1, d1), le = dot3(d2, d2);
+    cross3(d1, d2, x);
+    const float xx = dot3(x, x);
+    if (la > TINY_SQUARED_LENGTH && le > TINY_SQUARED_LENGTH && xx > FLT_EPSILON * la * le) {
+      const float norm = sqrtf(xx);
+      for (uint32_t k = 0; k < 3u; ++k) n[k] = x[k] / norm;
+    } else if (la > TINY_SQUARED_LENGTH) {
+      perpendicular(d1, n);
+    } else if (le > TINY_SQUARED_LENGTH) {
+      perpendicular(d2, n);
+    } else {
+      n[0] = 1.0f;
+      n[1] = 0.0f;
+      n[2] = 0.0f;
+    }
+  }
+  const float ra = m->capsules[ia].radius, rb = m->capsules[ib].radius;
+  d->distance[pair] = dist - (ra + rb);
+  for (uint32_t k = 0; k < 3u; ++k) {
+    d->witness_a[pair][k] = s1[k] + ra * n[k];
+    d->witness_b[pair][k] = s2[k] - rb * n[k];
+  }
+}
+
+static int32_t joint_space_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t index, const float* q) {
+  const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
+  float input[HYCOL_MLP_MAX_JOINTS], value, gradient[HYCOL_MLP_MAX_JOINTS];
+  for (uint32_t k = 0; k < p->joint_count; ++k) input[k] = (float)p->signs[k] * q[p->joints[k]];
+  const int32_t rc = hycol_mlp_f32_evaluate(&m->networks[p->network], input, &value, gradient);
+  if (rc != HYCOL_MLP_OK) return rc == HYCOL_MLP_ERROR_INPUT ? HYCOL_ERROR_INPUT : HYCOL_ERROR_NUMERIC;
+  d->distance[m->capsule_pair_count + index] = value - p->offset;
+  for (uint32_t k = 0; k < p->joint_count; ++k) d->gradient[index][k] = (float)p->signs[k] * gradient[k];
+  return HYCOL_OK;
+}
+
+/* row[j] += sign * n . (axis_j x (point - origin_j)) over the joints moving `frame`. */
+static void add_point_terms(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t frame, const float* point,
+                            const float* n, float sign, float* row) {
+  for (uint32_t depth = 0; frame != HYCOL_ROOT_FRAME && depth < HYCOL_MAX_DEPTH; ++depth) {
+    float lever[3], moment[3];
+    for (uint32_t k = 0; k < 3u; ++k) lever[k] = point[k] - d->frame_p[frame][k];
+    cross3(d->frame_axis[frame], lever, moment);
+    row[m->frames[frame].joint] += sign * dot3(n, moment);
+    frame = m->frames[frame].parent;
+  }
+}
+
+static void jacobian_row(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, float* row) {
+  for (uint32_t j = 0; j < m->joint_count; ++j) row[j] = 0.0f;
+  if (pair < m->capsule_pair_count) {
+    const hycol_capsule_pair* cp = &m->capsule_pairs[pair];
+    add_point_terms(m, d, m->capsules[cp->capsule_b].frame, d->witness_b[pair], d->normal[pair], 1.0f, row);
+    add_point_terms(m, d, m->capsules[cp->capsule_a].frame, d->witness_a[pair], d->normal[pair], -1.0f, row);
+  } else {
+    const uint32_t index = pair - m->capsule_pair_count;
+    const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
+    for (uint32_t k = 0; k < p->joint_count; ++k) row[p->joints[k]] += d->gradient[index][k];
+  }
+}
+
+int32_t hycol_pair_jacobian_f32(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, float* row) {
+  if (m == 0 || d == 0 || row == 0) return HYCOL_ERROR_ARGUMENT;
+  if (pair >= (uint32_t)m->capsule_pair_count + m->joint_space_pair_count) return HYCOL_ERROR_ARGUMENT;
+  jacobian_row(m, d, pair, row);
+  return HYCOL_OK;
+}
+
+/* ------------------------------------------------------------ evaluation */
+
+static int32_t fail(hycol_data_f32* d, int32_t code) {
+  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) d->tau[j] = 0.0f;
+  d->active_count = 0u;
+  d->saturated = 0u;
+  d->faults[-code] += 1u;
+  return code;
+}
+
+int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const float* q, const float* v) {
+  if (d == 0) return HYCOL_ERROR_ARGUMENT;
+  if (m == 0 || q == 0) return fail(d, HYCOL_ERROR_ARGUMENT);
+  if (m->joint_count < 1u || m->joint_count > HYCOL_MAX_JOINTS || m->frame_count > HYCOL_MAX_FRAMES ||
+      m->capsule_count > HYCOL_MAX_CAPSULES || m->capsule_pair_count > HYCOL_MAX_CAPSULE_PAIRS ||
+      m->joint_space_pair_count > HYCOL_MAX_JOINT_SPACE_PAIRS)
+    return fail(d, HYCOL_ERROR_MODEL);
+  for (uint32_t j = 0; j < m->joint_count; ++j) {
+    if (!(q[j] >= -HYCOL_MAX_ABS_Q && q[j] <= HYCOL_MAX_ABS_Q)) return fail(d, HYCOL_ERROR_INPUT);
+    if (v != 0 && !(v[j] >= -HYCOL_MAX_ABS_V && v[j] <= HYCOL_MAX_ABS_V)) return fail(d, HYCOL_ERROR_INPUT);
+  }
+
+  forward_kinematics(m, d, q);
+  place_capsules(m, d);
+  for (uint32_t i = 0; i < m->capsule_pair_count; ++i) capsule_pair(m, d, i);
+  for (uint32_t i = 0; i < m->joint_space_pair_count; ++i) {
+    const int32_t rc = joint_space_pair(m, d, i, q);
+    if (rc != HYCOL_OK) return fail(d, rc);
+  }
+
+  float tau[HYCOL_MAX_JOINTS];
+  for (uint32_t j = 0; j < m->joint_count; ++j) tau[j] = 0.0f;
+  const uint32_t pairs = (uint32_t)m->capsule_pair_count + m->joint_space_pair_count;
+  uint8_t active_count = 0u;
+  for (uint32_t i = 0; i < pairs; ++i) {
+    const hycol_gains_f32* g = i < m->capsule_pair_count ? &m->capsule_gains : &m->joint_space_gains;
+    const float distance = d->distance[i];
+    if (!isfinite(distance)) return fail(d, HYCOL_ERROR_NUMERIC);
+    if (!(distance < g->d0)) continue;
+    d->active[active_count++] = (uint8_t)i;
+    float row[HYCOL_MAX_JOINTS];
+    jacobian_row(m, d, i, row);
+    float rate = 0.0f;
+    if (v != 0)
+      for (uint32_t j = 0; j < m->joint_count; ++j) rate += row[j] * v[j];
+    const float force = -g->ke * (distance - g->d0) - g->kv * rate;
+    for (uint32_t j = 0; j < m->joint_count; ++j) tau[j] += row[j] * force;
+  }
+  uint32_t saturated = 0u;
+  for (uint32_t j = 0; j < m->joint_count; ++j) {
+    if (!isfinite(tau[j])) return fail(d, HYCOL_ERROR_NUMERIC);
+    const float limit = m->torque_limit[j];
+    if (tau[j] > limit) {
+      tau[j] = limit;
+      saturated |= 1u << j;
+    } else if (tau[j] < -limit) {
+      tau[j] = -limit;
+      saturated |= 1u << j;
+    }
+  }
+  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) d->tau[j] = j < m->joint_count ? tau[j] : 0.0f;
+  d->active_count = active_count;
+  d->saturated = saturated;
+  return HYCOL_OK;
+}
