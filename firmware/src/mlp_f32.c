@@ -2,6 +2,8 @@
 
 #include <math.h>
 
+#include "hycol/fast_math_f32.h"
+
 static int shape_ok(const hycol_mlp_f32* net) {
   if (net->layer_count < 2u || net->layer_count > HYCOL_MLP_MAX_LAYERS) return 0;
   for (uint8_t l = 0; l < net->layer_count; ++l)
@@ -28,8 +30,7 @@ int32_t hycol_mlp_f32_evaluate(const hycol_mlp_f32* net, const float* q, float* 
   /* Every layer's output is kept for the backward pass. */
   float act[HYCOL_MLP_MAX_LAYERS][HYCOL_MLP_MAX_WIDTH];
   for (uint16_t i = 0; i < n; ++i) {
-    act[0][i] = cosf(q[i]);
-    act[0][n + i] = sinf(q[i]);
+    hycol_sincosf(q[i], &act[0][n + i], &act[0][i]);
   }
   const uint8_t weight_layers = (uint8_t)(net->layer_count - 1u);
   const float* p = net->parameters;
@@ -43,7 +44,7 @@ int32_t hycol_mlp_f32_evaluate(const hycol_mlp_f32* net, const float* q, float* 
     for (uint16_t o = 0; o < out; ++o) {
       float z = b[o];
       for (uint16_t i = 0; i < in; ++i) z += w[(uint32_t)o * in + i] * act[l][i];
-      act[l + 1u][o] = (l + 1u < weight_layers) ? tanhf(z) : z;
+      act[l + 1u][o] = (l + 1u < weight_layers) ? hycol_tanhf(z) : z;
     }
     at += (uint32_t)in * out + out;
   }

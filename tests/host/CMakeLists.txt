@@ -29,7 +29,7 @@ hycol_add_test(test_cli cli test_cli_errors.cpp test_cli_fk.cpp test_cli_collide
 hycol_add_test(test_shared_data data test_shared_data.cpp)
 hycol_add_test(test_capsules capsules test_capsule_distance.cpp test_capsule_jacobian.cpp test_capsule_fit.cpp)
 hycol_add_test(test_triage triage test_bodies.cpp test_triage.cpp test_conservative.cpp)
-hycol_add_test(test_firmware firmware test_fw_mlp.cpp)
+hycol_add_test(test_firmware firmware test_fw_mlp.cpp test_fw_fast_math.cpp)
 target_link_libraries(test_firmware PRIVATE hycol_fw_model)
 hycol_add_test(test_joint_space joint_space test_surface_sampling.cpp test_surface_distance.cpp test_mlp.cpp
   test_conservative_offset.cpp test_fourier_model.cpp test_svm_model.cpp test_field_plots.cpp test_cli_train.cpp)
