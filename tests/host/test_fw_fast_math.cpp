@@ -4,7 +4,11 @@
 
 #include <cmath>
 
+// A C header: its casts are C casts.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wold-style-cast"
 #include "hycol/fast_math_f32.h"
+#pragma GCC diagnostic pop
 
 namespace {
 
