@@ -29,40 +29,47 @@ int32_t hycol_mlp_f32_evaluate(const hycol_mlp_f32* net, const float* q, float* 
 
   /* Every layer's output is kept for the backward pass. */
   float act[HYCOL_MLP_MAX_LAYERS][HYCOL_MLP_MAX_WIDTH];
-  for (uint16_t i = 0; i < n; ++i) {
-    hycol_sincosf(q[i], &act[0][n + i], &act[0][i]);
-  }
+  for (uint16_t i = 0; i < n; ++i) hycol_sincosf(q[i], &act[0][n + i], &act[0][i]);
   const uint8_t weight_layers = (uint8_t)(net->layer_count - 1u);
+  const float* weights[HYCOL_MLP_MAX_LAYERS];
   const float* p = net->parameters;
-  uint32_t offsets[HYCOL_MLP_MAX_LAYERS];
-  uint32_t at = 0u;
   for (uint8_t l = 0; l < weight_layers; ++l) {
-    const uint16_t in = net->sizes[l], out = net->sizes[l + 1u];
-    offsets[l] = at;
-    const float* w = p + at;
-    const float* b = w + (uint32_t)in * out;
-    for (uint16_t o = 0; o < out; ++o) {
+    const uint32_t in = net->sizes[l], out = net->sizes[l + 1u];
+    const float* w = p;
+    const float* b = w + in * out;
+    weights[l] = w;
+    const float* x = act[l];
+    float* y = act[l + 1u];
+    const int hidden = l + 1u < weight_layers;
+    for (uint32_t o = 0; o < out; ++o, w += in) {
       float z = b[o];
-      for (uint16_t i = 0; i < in; ++i) z += w[(uint32_t)o * in + i] * act[l][i];
-      act[l + 1u][o] = (l + 1u < weight_layers) ? hycol_tanhf(z) : z;
+      for (uint32_t i = 0; i < in; ++i) z += w[i] * x[i];
+      y[o] = hidden ? hycol_tanhf(z) : z;
     }
-    at += (uint32_t)in * out + out;
+    p = b + out;
   }
   const float y = act[weight_layers][0];
   if (!isfinite(y)) return HYCOL_MLP_ERROR_NUMERIC;
 
   if (gradient != 0) {
+    /* delta_l = W_l^T delta_{l+1}, times tanh' = 1 - a² below the output;
+     * accumulated row by row (contiguous weights). */
     float delta[HYCOL_MLP_MAX_WIDTH], next[HYCOL_MLP_MAX_WIDTH];
     delta[0] = 1.0f;
     for (uint8_t l = weight_layers; l-- > 0u;) {
-      const uint16_t in = net->sizes[l], out = net->sizes[l + 1u];
-      const float* w = p + offsets[l];
-      for (uint16_t i = 0; i < in; ++i) {
-        float s = 0.0f;
-        for (uint16_t o = 0; o < out; ++o) s += w[(uint32_t)o * in + i] * delta[o];
-        next[i] = (l > 0u) ? s * (1.0f - act[l][i] * act[l][i]) : s;
+      const uint32_t in = net->sizes[l], out = net->sizes[l + 1u];
+      const float* w = weights[l];
+      for (uint32_t i = 0; i < in; ++i) next[i] = 0.0f;
+      for (uint32_t o = 0; o < out; ++o, w += in) {
+        const float g = delta[o];
+        for (uint32_t i = 0; i < in; ++i) next[i] += w[i] * g;
       }
-      for (uint16_t i = 0; i < in; ++i) delta[i] = next[i];
+      if (l > 0u) {
+        const float* a_l = act[l];
+        for (uint32_t i = 0; i < in; ++i) delta[i] = next[i] * (1.0f - a_l[i] * a_l[i]);
+      } else {
+        for (uint32_t i = 0; i < in; ++i) delta[i] = next[i];
+      }
     }
     float g[HYCOL_MLP_MAX_JOINTS];
     for (uint16_t i = 0; i < n; ++i) {

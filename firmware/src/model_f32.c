@@ -160,40 +160,51 @@ static void transform(const float* r, const float* p, const float* v, float* out
 }
 
 static void forward_kinematics(const hycol_model_f32* m, hycol_data_f32* d, const float* q) {
-  static const float identity[9] = {1.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f, 0.0f, 1.0f};
-  static const float zero[3] = {0.0f, 0.0f, 0.0f};
   for (uint32_t i = 0; i < m->frame_count; ++i) {
     const hycol_frame_f32* f = &m->frames[i];
-    const float* rp = f->parent == HYCOL_ROOT_FRAME ? identity : d->frame_r[f->parent];
-    const float* pp = f->parent == HYCOL_ROOT_FRAME ? zero : d->frame_p[f->parent];
     float s, c;
     hycol_sincosf(q[f->joint], &s, &c);
     const float one_minus_c = 1.0f - c;
     float local[9];
     for (uint32_t k = 0; k < 9u; ++k) local[k] = f->a[k] + s * f->b[k] + one_minus_c * f->c[k];
     float* r = d->frame_r[i];
+    float* p = d->frame_p[i];
+    if (f->parent == HYCOL_ROOT_FRAME) {
+      for (uint32_t k = 0; k < 9u; ++k) r[k] = local[k];
+      for (uint32_t k = 0; k < 3u; ++k) p[k] = f->origin[k];
+    } else {
+      const float* rp = d->frame_r[f->parent];
+      const float* pp = d->frame_p[f->parent];
+      for (uint32_t row = 0; row < 3u; ++row) {
+        const float r0 = rp[3u * row], r1 = rp[3u * row + 1u], r2 = rp[3u * row + 2u];
+        r[3u * row] = r0 * local[0] + r1 * local[3] + r2 * local[6];
+        r[3u * row + 1u] = r0 * local[1] + r1 * local[4] + r2 * local[7];
+        r[3u * row + 2u] = r0 * local[2] + r1 * local[5] + r2 * local[8];
+        p[row] = r0 * f->origin[0] + r1 * f->origin[1] + r2 * f->origin[2] + pp[row];
+      }
+    }
+    float* z = d->frame_axis[i];
     for (uint32_t row = 0; row < 3u; ++row)
-      for (uint32_t col = 0; col < 3u; ++col)
-        r[3u * row + col] = rp[3u * row] * local[col] + rp[3u * row + 1u] * local[3u + col] +
-                            rp[3u * row + 2u] * local[6u + col];
-    transform(rp, pp, f->origin, d->frame_p[i]);
-    for (uint32_t row = 0; row < 3u; ++row)
-      d->frame_axis[i][row] = r[3u * row] * f->axis[0] + r[3u * row + 1u] * f->axis[1] + r[3u * row + 2u] * f->axis[2];
+      z[row] = r[3u * row] * f->axis[0] + r[3u * row + 1u] * f->axis[1] + r[3u * row + 2u] * f->axis[2];
+    cross3(p, z, d->frame_moment[i]);
   }
 }
 
 static void place_capsules(const hycol_model_f32* m, hycol_data_f32* d) {
   for (uint32_t i = 0; i < m->capsule_count; ++i) {
     const hycol_capsule_f32* c = &m->capsules[i];
+    float b[3];
     if (c->frame == HYCOL_ROOT_FRAME) {
       for (uint32_t k = 0; k < 3u; ++k) {
         d->capsule_a[i][k] = c->a[k];
-        d->capsule_b[i][k] = c->b[k];
+        b[k] = c->b[k];
       }
     } else {
       transform(d->frame_r[c->frame], d->frame_p[c->frame], c->a, d->capsule_a[i]);
-      transform(d->frame_r[c->frame], d->frame_p[c->frame], c->b, d->capsule_b[i]);
+      transform(d->frame_r[c->frame], d->frame_p[c->frame], c->b, b);
     }
+    for (uint32_t k = 0; k < 3u; ++k) d->capsule_axis[i][k] = b[k] - d->capsule_a[i][k];
+    d->capsule_length2[i] = dot3(d->capsule_axis[i], d->capsule_axis[i]);
   }
 }
 
@@ -201,17 +212,14 @@ static void place_capsules(const hycol_model_f32* m, hycol_data_f32* d) {
 #define TINY_SQUARED_LENGTH 9.0949470e-13f
 #define SQRT_FLT_MIN 1.0842022e-19f
 
-/* Closest points of segments [p0, p1] and [q0, q1] (see the host reference). */
-static void closest_points(const float* p0, const float* p1, const float* q0, const float* q1, float* s1, float* s2) {
+/* Closest points of segments p0 + t d1 and q0 + t d2, t in [0, 1], with
+ * a = |d1|², e = |d2|² (see the host reference). */
+static void closest_points(const float* p0, const float* d1, float a, const float* q0, const float* d2, float e,
+                           float* s1, float* s2) {
   const float eps = FLT_EPSILON;
   const float parallel = 8.0f * eps;
-  float d1[3], d2[3], r[3];
-  for (uint32_t k = 0; k < 3u; ++k) {
-    d1[k] = p1[k] - p0[k];
-    d2[k] = q1[k] - q0[k];
-    r[k] = p0[k] - q0[k];
-  }
-  const float a = dot3(d1, d1), e = dot3(d2, d2);
+  float r[3];
+  for (uint32_t k = 0; k < 3u; ++k) r[k] = p0[k] - q0[k];
   const int point1 = a <= TINY_SQUARED_LENGTH || a <= eps * eps * e;
   const int point2 = e <= TINY_SQUARED_LENGTH || e <= eps * eps * a;
   float t1 = 0.0f, t2 = 0.0f;
@@ -266,32 +274,47 @@ static void perpendicular(const float* u, float* out) {
 }
 
 static float max_abs3(const float* v, float m) {
-  for (uint32_t k = 0; k < 3u; ++k) m = fmaxf(m, fabsf(v[k]));
+  for (uint32_t k = 0; k < 3u; ++k) {
+    const float x = fabsf(v[k]);
+    m = x > m ? x : m;
+  }
   return m;
 }
 
+/* Below this segment distance the normal may be rounding noise and the exact
+ * test of the host reference (4 eps scale) is made; above it that test always
+ * passes for capsules within +-200 m of the root (4 eps 200 m < 1e-4 m), so
+ * the scale need not be computed on the common path. */
+#define NORMAL_CHECK_DISTANCE 1e-4f
+
 static void capsule_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t pair) {
   const uint32_t ia = m->capsule_pairs[pair].capsule_a, ib = m->capsule_pairs[pair].capsule_b;
-  const float *a0 = d->capsule_a[ia], *a1 = d->capsule_b[ia], *b0 = d->capsule_a[ib], *b1 = d->capsule_b[ib];
+  const float *a0 = d->capsule_a[ia], *d1 = d->capsule_axis[ia], *b0 = d->capsule_a[ib], *d2 = d->capsule_axis[ib];
+  const float la = d->capsule_length2[ia], le = d->capsule_length2[ib];
   float s1[3], s2[3], diff[3];
-  closest_points(a0, a1, b0, b1, s1, s2);
+  closest_points(a0, d1, la, b0, d2, le, s1, s2);
   for (uint32_t k = 0; k < 3u; ++k) diff[k] = s2[k] - s1[k];
   const float dist = sqrtf(dot3(diff, diff));
-  float scale = max_abs3(a0, 0.0f);
-  scale = max_abs3(a1, scale);
-  scale = max_abs3(b0, scale);
-  scale = max_abs3(b1, scale);
-  const float threshold = fmaxf(4.0f * FLT_EPSILON * scale, SQRT_FLT_MIN);
-  float* n = d->normal[pair];
-  if (dist > threshold) {
-    for (uint32_t k = 0; k < 3u; ++k) n[k] = diff[k] / dist;
-  } else {
-    float d1[3], d2[3], x[3];
+  int separated = dist > NORMAL_CHECK_DISTANCE;
+  if (!separated) {
+    float a1[3], b1[3];
     for (uint32_t k = 0; k < 3u; ++k) {
-      d1[k] = a1[k] - a0[k];
-      d2[k] = b1[k] - b0[k];
+      a1[k] = a0[k] + d1[k];
+      b1[k] = b0[k] + d2[k];
     }
-    const float la = dot3(d1, d1), le = dot3(d2, d2);
+    float scale = max_abs3(a0, 0.0f);
+    scale = max_abs3(a1, scale);
+    scale = max_abs3(b0, scale);
+    scale = max_abs3(b1, scale);
+    const float threshold = 4.0f * FLT_EPSILON * scale;
+    separated = dist > (threshold > SQRT_FLT_MIN ? threshold : SQRT_FLT_MIN);
+  }
+  float* n = d->normal[pair];
+  if (separated) {
+    const float inverse = 1.0f / dist;
+    for (uint32_t k = 0; k < 3u; ++k) n[k] = diff[k] * inverse;
+  } else {
+    float x[3];
     cross3(d1, d2, x);
     const float xx = dot3(x, x);
     if (la > TINY_SQUARED_LENGTH && le > TINY_SQUARED_LENGTH && xx > FLT_EPSILON * la * le) {
@@ -326,20 +349,33 @@ static int32_t joint_space_pair(const hycol_model_f32* m, hycol_data_f32* d, uin
   return HYCOL_OK;
 }
 
-/* row[j] += sign * n . (axis_j x (point - origin_j)) over the joints moving `frame`. */
+/* A Jacobian row as its non-zero terms: a capsule pair's joints are those
+ * moving either frame (at most 2 HYCOL_MAX_DEPTH; a joint moving both appears
+ * twice, with terms that cancel), a joint-space pair's are its inputs. */
+typedef struct {
+  uint32_t count;
+  uint8_t joint[2u * HYCOL_MAX_DEPTH];
+  float value[2u * HYCOL_MAX_DEPTH];
+} sparse_row;
+
+/* sign * n . (z_j x (point - o_j)) for the joints moving `frame`; with
+ * m = point x n that is sign * (z_j . m + n . (o_j x z_j)), o_j x z_j from FK. */
 static void add_point_terms(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t frame, const float* point,
-                            const float* n, float sign, float* row) {
+                            const float* n, float sign, sparse_row* row) {
+  float moment[3];
+  cross3(point, n, moment);
   for (uint32_t depth = 0; frame != HYCOL_ROOT_FRAME && depth < HYCOL_MAX_DEPTH; ++depth) {
-    float lever[3], moment[3];
-    for (uint32_t k = 0; k < 3u; ++k) lever[k] = point[k] - d->frame_p[frame][k];
-    cross3(d->frame_axis[frame], lever, moment);
-    row[m->frames[frame].joint] += sign * dot3(n, moment);
+    const float* z = d->frame_axis[frame];
+    const float* w = d->frame_moment[frame];
+    row->joint[row->count] = m->frames[frame].joint;
+    row->value[row->count] = sign * (dot3(z, moment) + dot3(n, w));
+    ++row->count;
     frame = m->frames[frame].parent;
   }
 }
 
-static void jacobian_row(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, float* row) {
-  for (uint32_t j = 0; j < m->joint_count; ++j) row[j] = 0.0f;
+static void jacobian_terms(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, sparse_row* row) {
+  row->count = 0u;
   if (pair < m->capsule_pair_count) {
     const hycol_capsule_pair* cp = &m->capsule_pairs[pair];
     add_point_terms(m, d, m->capsules[cp->capsule_b].frame, d->witness_b[pair], d->normal[pair], 1.0f, row);
@@ -347,14 +383,21 @@ static void jacobian_row(const hycol_model_f32* m, const hycol_data_f32* d, uint
   } else {
     const uint32_t index = pair - m->capsule_pair_count;
     const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
-    for (uint32_t k = 0; k < p->joint_count; ++k) row[p->joints[k]] += d->gradient[index][k];
+    for (uint32_t k = 0; k < p->joint_count; ++k) {
+      row->joint[k] = p->joints[k];
+      row->value[k] = d->gradient[index][k];
+    }
+    row->count = p->joint_count;
   }
 }
 
 int32_t hycol_pair_jacobian_f32(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, float* row) {
   if (m == 0 || d == 0 || row == 0) return HYCOL_ERROR_ARGUMENT;
   if (pair >= (uint32_t)m->capsule_pair_count + m->joint_space_pair_count) return HYCOL_ERROR_ARGUMENT;
-  jacobian_row(m, d, pair, row);
+  sparse_row terms;
+  jacobian_terms(m, d, pair, &terms);
+  for (uint32_t j = 0; j < m->joint_count && j < HYCOL_MAX_JOINTS; ++j) row[j] = 0.0f;
+  for (uint32_t k = 0; k < terms.count; ++k) row[terms.joint[k]] += terms.value[k];
   return HYCOL_OK;
 }
 
@@ -398,13 +441,13 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
     if (!isfinite(distance)) return fail(d, HYCOL_ERROR_NUMERIC);
     if (!(distance < g->d0)) continue;
     d->active[active_count++] = (uint8_t)i;
-    float row[HYCOL_MAX_JOINTS];
-    jacobian_row(m, d, i, row);
+    sparse_row row;
+    jacobian_terms(m, d, i, &row);
     float rate = 0.0f;
     if (v != 0)
-      for (uint32_t j = 0; j < m->joint_count; ++j) rate += row[j] * v[j];
+      for (uint32_t k = 0; k < row.count; ++k) rate += row.value[k] * v[row.joint[k]];
     const float force = -g->ke * (distance - g->d0) - g->kv * rate;
-    for (uint32_t j = 0; j < m->joint_count; ++j) tau[j] += row[j] * force;
+    for (uint32_t k = 0; k < row.count; ++k) tau[row.joint[k]] += row.value[k] * force;
   }
   uint32_t saturated = 0u;
   for (uint32_t j = 0; j < m->joint_count; ++j) {

@@ -19,8 +19,8 @@
 extern "C" {
 #endif
 
-#define HYCOL_MLP_MAX_LAYERS 6  /* layer sizes, input and output included */
-#define HYCOL_MLP_MAX_WIDTH 64
+#define HYCOL_MLP_MAX_LAYERS 5  /* layer sizes, input and output included: up to 3 hidden layers */
+#define HYCOL_MLP_MAX_WIDTH 48  /* the paper's widest network is [6, 48, 18, 1] */
 #define HYCOL_MLP_MAX_JOINTS 4
 
 enum {

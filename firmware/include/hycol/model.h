@@ -41,12 +41,14 @@
 extern "C" {
 #endif
 
-/* Capacities of the scratch state (hycol_data_*), compile-time. */
+/* Capacities of the scratch state (hycol_data_*), compile-time: they size
+ * its RAM (Solo-12 needs 12 joints, 12 frames, 13 capsules, 36 capsule pairs,
+ * 1 network, 4 joint-space pairs). */
 #define HYCOL_MAX_JOINTS 16
-#define HYCOL_MAX_FRAMES 24
+#define HYCOL_MAX_FRAMES 16
 #define HYCOL_MAX_DEPTH 8 /* frames on the path from the root to any frame */
-#define HYCOL_MAX_CAPSULES 24
-#define HYCOL_MAX_CAPSULE_PAIRS 64
+#define HYCOL_MAX_CAPSULES 16
+#define HYCOL_MAX_CAPSULE_PAIRS 48
 #define HYCOL_MAX_NETWORKS 8
 #define HYCOL_MAX_JOINT_SPACE_PAIRS 16
 #define HYCOL_MAX_PAIRS (HYCOL_MAX_CAPSULE_PAIRS + HYCOL_MAX_JOINT_SPACE_PAIRS)
@@ -152,9 +154,11 @@ typedef struct {
   /* scratch: frame placements, capsules in the world */
   float frame_r[HYCOL_MAX_FRAMES][9];
   float frame_p[HYCOL_MAX_FRAMES][3];
-  float frame_axis[HYCOL_MAX_FRAMES][3];   /* the frame's joint axis in the world */
+  float frame_axis[HYCOL_MAX_FRAMES][3];   /* the frame's joint axis z in the world */
+  float frame_moment[HYCOL_MAX_FRAMES][3]; /* o x z, o the frame's origin: Jacobian terms are z.(p x n) + n.(o x z) */
   float capsule_a[HYCOL_MAX_CAPSULES][3];
-  float capsule_b[HYCOL_MAX_CAPSULES][3];
+  float capsule_axis[HYCOL_MAX_CAPSULES][3];  /* b - a in the world */
+  float capsule_length2[HYCOL_MAX_CAPSULES];  /* |b - a|² */
 } hycol_data_f32;
 
 /* Checks the tables' structure (counts within capacity, indices in range,
