@@ -22,4 +22,14 @@ if(HYCOL_BUILD_HOST)
     enable_testing()
     add_subdirectory(tests)
   endif()
+else()
+  # Cross build for Cortex-M (presets cortex-m4f / cortex-m3, toolchain
+  # cmake/arm-none-eabi.cmake): the firmware library, the QEMU board and the
+  # golden-vector runners of the generated models, run by ctest under QEMU.
+  enable_testing()
+  add_subdirectory(firmware)
+  add_subdirectory(boards/qemu-mps2)
 endif()
+# Golden vectors (docs/cortex-m.md): the generated models' libraries, the
+# host generator hycol-fw-golden (host build) or the QEMU runners (cross build).
+add_subdirectory(tests/qemu)

@@ -1,8 +1,16 @@
 # Portable firmware model library (C11, freestanding). Built for the host here
 # (its tests compare it with the host reference); the Cortex-M presets of #5
 # build the same sources with arm-none-eabi-gcc.
-add_library(hycol_fw_model STATIC src/mlp_f32.c src/crc32.c src/model_f32.c)
+add_library(hycol_fw_model STATIC src/mlp_f32.c src/crc32.c src/model_f32.c src/fixed_math.c src/model_q.c)
 target_include_directories(hycol_fw_model PUBLIC include)
 set_target_properties(hycol_fw_model PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(hycol_fw_model PRIVATE -pedantic -Wall -Wextra -Wconversion -Wdouble-promotion -Werror)
-target_link_libraries(hycol_fw_model PUBLIC m hycol_sanitizers)
+# Float path: fused multiply-adds where the FPU has them (Cortex-M4F VFMA;
+# ISO C mode would otherwise forbid contraction) and sqrtf as one instruction
+# (errno is never read). Results stay within the stated float tolerances.
+target_compile_options(hycol_fw_model PRIVATE -ffp-contract=fast -fno-math-errno)
+# libm and the sanitizers are the host's; a cross build's executables link
+# newlib's libm themselves (boards/qemu-mps2).
+if(NOT CMAKE_CROSSCOMPILING)
+  target_link_libraries(hycol_fw_model PUBLIC m hycol_sanitizers)
+endif()

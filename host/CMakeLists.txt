@@ -26,12 +26,20 @@ add_library(hycol_host
   src/conservative_offset.cpp
   src/fourier_model.cpp
   src/svm_model.cpp
-  src/field_plots.cpp)
+  src/field_plots.cpp
+  src/safety_model.cpp
+  src/c_tables.cpp
+  src/c_table_writer.cpp
+  src/safety_reference.cpp)
 target_include_directories(hycol_host PUBLIC include)
+# The firmware's capacities and formats (hycol/model.h) for `hycol generate`: headers only.
+target_include_directories(hycol_host PRIVATE ${PROJECT_SOURCE_DIR}/firmware/include)
+# zlib's crc32 for the generated tables' CRC-32 (zlib1g-dev, a dependency of libpng-dev).
+find_package(ZLIB REQUIRED)
 target_link_libraries(hycol_host
   PUBLIC Eigen3::Eigen fcl Threads::Threads nlohmann_json::nlohmann_json hycol_sanitizers
   PRIVATE hycol_warnings NLopt::nlopt Qhull::qhull_r assimp::assimp yaml-cpp PkgConfig::URDFDOM PkgConfig::TINYXML
-    nanoflann::nanoflann Ceres::ceres PkgConfig::FFTW3 hycol_libsvm PNG::PNG)
+    nanoflann::nanoflann Ceres::ceres PkgConfig::FFTW3 hycol_libsvm PNG::PNG ZLIB::ZLIB)
 target_compile_definitions(hycol_host PUBLIC HYCOL_VERSION="${PROJECT_VERSION}")
 
 add_executable(hycol
@@ -44,8 +52,12 @@ add_executable(hycol
   tools/hycol/cmd_pairs.cpp
   tools/hycol/cmd_sample.cpp
   tools/hycol/cmd_train.cpp
-  tools/hycol/cmd_mirror.cpp)
+  tools/hycol/cmd_mirror.cpp
+  tools/hycol/cmd_generate.cpp)
 target_link_libraries(hycol PRIVATE hycol_host hycol_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+include(HycolGenerated)
+add_subdirectory(tools/hycol-fw-eval)
 
 if(HYCOL_BUILD_BENCHMARKS)
   add_subdirectory(bench)

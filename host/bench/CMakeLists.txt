@@ -5,3 +5,11 @@ foreach(name bench_kinematics bench_collision bench_capsules bench_joint_space)
   target_link_libraries(${name} PRIVATE hycol_host hycol_warnings benchmark::benchmark nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE HYCOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# The firmware model on the generated tables, against FCL.
+if(TARGET hycol_fw_models)
+  add_executable(bench_fw_model bench_fw_model.cpp bench_robots.cpp)
+  target_link_libraries(bench_fw_model PRIVATE hycol_host hycol_fw_models hycol_warnings benchmark::benchmark
+    nlohmann_json::nlohmann_json)
+  target_compile_definitions(bench_fw_model PRIVATE HYCOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

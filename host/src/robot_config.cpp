@@ -138,6 +138,58 @@ class Reader {
     return out;
   }
 
+  double positive(const YAML::Node& node, const std::string& key) const {
+    const double v = number(node, key);
+    if (!(v > 0)) fail(node, key, "must be positive");
+    return v;
+  }
+
+  // {d0: x, ke: x, kv: x[, offset: certified|empirical]}, every key optional.
+  void gains(const YAML::Node& node, const std::string& key, RobotConfig::SafetyGains& g,
+             RobotConfig::Offset* offset) const {
+    expect_map(node, key);
+    if (offset) check_keys(node, key, {"d0", "ke", "kv", "offset"});
+    else check_keys(node, key, {"d0", "ke", "kv"});
+    if (node["d0"]) g.d0 = positive(node["d0"], key + ".d0");
+    if (node["ke"]) g.ke = positive(node["ke"], key + ".ke");
+    if (node["kv"]) g.kv = positive(node["kv"], key + ".kv");
+    if (offset && node["offset"]) {
+      const std::string kind = string(node["offset"], key + ".offset");
+      if (kind == "certified") *offset = RobotConfig::Offset::Certified;
+      else if (kind == "empirical") *offset = RobotConfig::Offset::Empirical;
+      else fail(node["offset"], key + ".offset", "expected certified or empirical, got '" + kind + "'");
+    }
+  }
+
+  // safety: {capsule: {...}, joint_space: {...}, torque_limit: x | {default: x, JOINT: x}}
+  RobotConfig::Safety safety(const YAML::Node& node) const {
+    RobotConfig::Safety s;
+    expect_map(node, "safety");
+    check_keys(node, "safety", {"capsule", "joint_space", "torque_limit"});
+    s.line = line(node);
+    if (node["capsule"]) gains(node["capsule"], "safety.capsule", s.capsule, nullptr);
+    if (node["joint_space"]) gains(node["joint_space"], "safety.joint_space", s.joint_space, &s.offset);
+    if (const YAML::Node t = node["torque_limit"]) {
+      if (t.IsScalar()) {
+        s.torque_limit_default = positive(t, "safety.torque_limit");
+      } else {
+        if (!t.IsMap()) fail(t, "safety.torque_limit", "expected a number (N m) or a mapping of JOINT or default to N m");
+        check_unique(t, "safety.torque_limit");
+        for (const auto& kv : t) {
+          const std::string joint = this->key(kv, "safety.torque_limit");
+          const double v = positive(kv.second, "safety.torque_limit." + joint);
+          if (joint == "default") {
+            s.torque_limit_default = v;
+          } else {
+            s.torque_limit[joint] = v;
+            s.torque_limit_line[joint] = line(kv.first);
+          }
+        }
+      }
+    }
+    return s;
+  }
+
   Interval interval(const YAML::Node& node, const std::string& key) const {
     if (!node.IsSequence() || node.size() != 2) fail(node, key, "expected [lower, upper]");
     Interval r{number(node[0], key), number(node[1], key)};
@@ -166,7 +218,7 @@ RobotConfig load_robot_config(const std::string& path) {
   if (!root.IsMap()) throw InputError(path + ": expected a mapping at the top level");
   try {
     r.check_keys(root, "", {"name", "urdf", "srdf", "package_paths", "joints", "sampling_range", "ignore_pairs",
-                            "capsules", "reference_capsules", "joint_space"});
+                            "capsules", "reference_capsules", "joint_space", "models", "safety"});
     if (root["name"]) config.name = r.string(root["name"], "name");
     if (!root["urdf"]) r.fail(root, "urdf", "required key is missing");
     config.urdf = r.string(root["urdf"], "urdf");
@@ -222,6 +274,12 @@ RobotConfig load_robot_config(const std::string& path) {
         config.joint_space_mirrors[pair] = m;
       }
     }
+    if (const YAML::Node models = root["models"]) {
+      config.models = r.string(models, "models");
+      if (config.models.empty()) r.fail(models, "models", "expected a folder name");
+      config.models_line = r.line(models);
+    }
+    if (const YAML::Node safety = root["safety"]) config.safety = r.safety(safety);
     if (const YAML::Node ip = root["ignore_pairs"]) {
       if (!ip.IsSequence()) r.fail(ip, "ignore_pairs", "expected a list of [link, link] pairs");
       for (const auto& pair : ip) {
@@ -298,6 +356,11 @@ Robot load_robot(const std::string& path, const LoadOptions& options) {
     if (j < 0 || !model.joints[static_cast<std::size_t>(j)].actuated())
       throw InputError(path + ":" + std::to_string(robot.config.sampling_range_line[name]) + ": sampling_range." + name +
                        ": not an actuated joint");
+  }
+  for (const auto& [name, line] : robot.config.safety.torque_limit_line) {
+    const int j = model.joint_index(name);
+    if (j < 0 || !model.joints[static_cast<std::size_t>(j)].actuated())
+      throw InputError(path + ":" + std::to_string(line) + ": safety.torque_limit." + name + ": not an actuated joint");
   }
   for (const auto* table : {&robot.config.capsules, &robot.config.reference_capsules}) {
     for (const auto& [link, pinned] : *table) {

@@ -29,7 +29,43 @@ hycol_add_test(test_cli cli test_cli_errors.cpp test_cli_fk.cpp test_cli_collide
 hycol_add_test(test_shared_data data test_shared_data.cpp)
 hycol_add_test(test_capsules capsules test_capsule_distance.cpp test_capsule_jacobian.cpp test_capsule_fit.cpp)
 hycol_add_test(test_triage triage test_bodies.cpp test_triage.cpp test_conservative.cpp)
-hycol_add_test(test_firmware firmware test_fw_mlp.cpp test_fw_fast_math.cpp)
-target_link_libraries(test_firmware PRIVATE hycol_fw_model)
+hycol_add_test(test_firmware firmware test_fw_mlp.cpp test_fw_fast_math.cpp test_fw_fixed_math.cpp
+  test_fw_fixed_model.cpp)
+# hycol_fw_models: the firmware library with every generated model
+# (host/tools/hycol-fw-eval/CMakeLists.txt).
+target_link_libraries(test_firmware PRIVATE hycol_fw_models)
+hycol_add_test(test_fw_model firmware test_fw_model.cpp)
+target_link_libraries(test_fw_model PRIVATE hycol_fw_models)
 hycol_add_test(test_joint_space joint_space test_surface_sampling.cpp test_surface_distance.cpp test_mlp.cpp
   test_conservative_offset.cpp test_fourier_model.cpp test_svm_model.cpp test_field_plots.cpp test_cli_train.cpp)
+
+# `hycol generate` (label generate): the generator, and the committed models of
+# generated/ compiled with the firmware's flags (cmake/HycolGenerated.cmake).
+include(HycolGenerated)
+set(hycol_generate_models hookquad solo12)
+set(hycol_generate_sources test_generate.cpp)
+set(hycol_generate_have_models ON)
+foreach(name IN LISTS hycol_generate_models)
+  if(NOT EXISTS "${PROJECT_SOURCE_DIR}/generated/${name}/hycol_model_${name}.h")
+    message(WARNING "generated/${name} is missing: run `hycol generate host/robots/${name}/robot.yaml -o generated/${name}`")
+    set(hycol_generate_have_models OFF)
+  endif()
+endforeach()
+if(hycol_generate_have_models)
+  list(APPEND hycol_generate_sources test_generated_c.cpp)
+endif()
+hycol_add_test(test_generate generate ${hycol_generate_sources})
+target_link_libraries(test_generate PRIVATE hycol_fw_model)
+if(hycol_generate_have_models)
+  foreach(name IN LISTS hycol_generate_models)
+    if(NOT TARGET hycol_model_${name})
+      hycol_generated_model(${name} "${PROJECT_SOURCE_DIR}/generated/${name}")
+    endif()
+    target_link_libraries(test_generate PRIVATE hycol_model_${name})
+  endforeach()
+  # The fixed-point checks run once the firmware library has its fixed-point path.
+  get_target_property(hycol_generate_fw_sources hycol_fw_model SOURCES)
+  if(hycol_generate_fw_sources MATCHES "model_q\\.c")
+    target_compile_definitions(test_generate PRIVATE HYCOL_TEST_FW_Q=1)
+  endif()
+endif()

@@ -47,6 +47,25 @@ struct RobotConfig {
     int line = 0;
   };
   std::map<std::string, JointSpaceMirror> joint_space_mirrors;
+  // `models`: folder of the trained joint-space networks (`hycol generate`),
+  // relative to this file. Empty: not given (default "models").
+  std::string models;
+  int models_line = 0;
+  // `safety`: the firmware's safety gains and torque limits (`hycol generate`).
+  struct SafetyGains {
+    double d0 = 0, ke = 0, kv = 0;
+  };
+  enum class Offset { Certified, Empirical };
+  struct Safety {
+    SafetyGains capsule{0.02, 100.0, 1.0};      // m, N/m, N·s/m
+    SafetyGains joint_space{0.2, 2.0, 0.05};    // rad, N·m/rad, N·m·s/rad
+    Offset offset = Offset::Certified;          // which offset of the model files
+    std::optional<double> torque_limit_default; // N·m; absent: the URDF effort limits
+    std::map<std::string, double> torque_limit; // per joint name, N·m
+    std::map<std::string, int> torque_limit_line;
+    int line = 0;                               // of `safety` (0: absent)
+  };
+  Safety safety;
 };
 
 RobotConfig load_robot_config(const std::string& path);

@@ -34,3 +34,12 @@ joint_space:
   FR_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [-1, 1, 1]}
   HL_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [1, -1, -1]}
   HR_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [-1, -1, -1]}
+# The firmware model (`hycol generate`, docs/generate.md): FL's trained
+# shoulder network (the other shoulders are its mirrors), the safety gains and
+# the torque limit: the URDF's effort 1000 is a placeholder, Solo-12's motors
+# give about 2.7 N m.
+models: models
+safety:
+  capsule: {d0: 0.02, ke: 100.0, kv: 1.0}
+  joint_space: {d0: 0.2, ke: 2.0, kv: 0.05, offset: certified}
+  torque_limit: 2.7

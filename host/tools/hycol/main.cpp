@@ -15,6 +15,7 @@ Command register_pairs(CLI::App& app);
 Command register_sample(CLI::App& app);
 Command register_train(CLI::App& app);
 Command register_mirror(CLI::App& app);
+Command register_generate(CLI::App& app);
 }  // namespace hycol::cli
 
 int main(int argc, char** argv) {
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   add(&register_sample);
   add(&register_train);
   add(&register_mirror);
+  add(&register_generate);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

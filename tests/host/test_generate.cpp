@@ -1,0 +1,379 @@
+// `hycol generate` (docs/generate.md): the description (frames against the
+// host kinematics), the fixed-point rule, CRC-32 and float literals, the
+// committed generated/ folders (staleness), determinism, and bad inputs
+// (exit 2, one line naming the file and field, nothing written).
+#include <gtest/gtest.h>
+
+#include <cfloat>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "hycol/c_table_writer.hpp"
+#include "hycol/c_tables.hpp"
+#include "hycol/kinematics.hpp"
+#include "hycol/mlp.h"  // the firmware capacities
+#include "hycol/safety_model.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using hycol::test::run_cli;
+using hycol::test::source_path;
+using hycol::test::temp_dir;
+
+namespace {
+
+const char* const kGeneratedFiles[] = {"hycol_model_%s.h", "%s_info.c", "%s_f32.c", "%s_q.c"};
+
+std::vector<std::string> generated_files(const std::string& name) {
+  std::vector<std::string> out;
+  for (const char* pattern : kGeneratedFiles) {
+    char buffer[128];
+    std::snprintf(buffer, sizeof buffer, pattern, name.c_str());
+    out.push_back(buffer);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- unit
+
+TEST(CTables, Crc32IsZlibs) {
+  EXPECT_EQ(hycol::crc32("123456789"), 0xCBF43926u);
+  EXPECT_EQ(hycol::crc32(""), 0u);
+}
+
+TEST(CTables, FixedFormatRule) {
+  EXPECT_EQ(hycol::fixed_frac(0.0), 30);
+  EXPECT_EQ(hycol::fixed_frac(1.0), 30);
+  EXPECT_EQ(hycol::fixed_frac(1.9999999990), 30);  // rounds to 2^31 - 1
+  EXPECT_EQ(hycol::fixed_frac(2.0), 29);
+  EXPECT_EQ(hycol::fixed_frac(15.9), 27);
+  EXPECT_EQ(hycol::fixed_frac(16.0), 26);
+  EXPECT_EQ(hycol::fixed_frac(2147483647.0), 0);
+  EXPECT_EQ(hycol::fixed_frac(2147483648.0), -1);
+  EXPECT_EQ(hycol::to_fixed(-0.5, 1), -1);
+  EXPECT_EQ(hycol::to_fixed(0.75, 30), 805306368);
+  EXPECT_EQ(hycol::to_fixed(-1.0, 30), -1073741824);
+}
+
+TEST(CTables, FloatLiteralsReadBackExactly) {
+  EXPECT_EQ(hycol::c_float_literal(0.02f), "0.02f");
+  EXPECT_EQ(hycol::c_float_literal(1.0f), "1.0f");
+  EXPECT_EQ(hycol::c_float_literal(-0.0f), "-0.0f");
+  EXPECT_EQ(hycol::c_float_literal(1e10f), "1e+10f");
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<std::uint32_t> bits;
+  std::vector<float> values{FLT_MIN, FLT_MAX, -FLT_MAX, FLT_TRUE_MIN, 0.1f, 1.0f / 3.0f};
+  for (int k = 0; k < 20000; ++k) {
+    const std::uint32_t b = bits(rng);
+    float v;
+    std::memcpy(&v, &b, sizeof v);
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  for (float v : values) {
+    std::string text = hycol::c_float_literal(v);
+    ASSERT_EQ(text.back(), 'f');
+    text.pop_back();
+    ASSERT_NE(text.find_first_of(".e"), std::string::npos) << text;
+    const float back = std::strtof(text.c_str(), nullptr);
+    ASSERT_EQ(std::memcmp(&back, &v, sizeof v), 0) << text;
+  }
+}
+
+// The frames' folded Rodrigues form (model.h) composed in double gives the
+// host kinematics' placement of every frame's link.
+void expect_frames_match_kinematics(const std::string& config) {
+  const hycol::Robot robot = hycol::load_robot(config);
+  const hycol::SafetyModelDescription d = hycol::describe_safety_model(robot);
+  ASSERT_FALSE(d.frames.empty());
+  hycol::Data data(robot.model);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  double worst = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::VectorXd q(robot.model.nq());
+    for (int i = 0; i < q.size(); ++i) q[i] = u(rng);
+    hycol::forward_kinematics(robot.model, data, q);
+    std::vector<Eigen::Matrix3d> r(d.frames.size());
+    std::vector<Eigen::Vector3d> p(d.frames.size());
+    for (std::size_t f = 0; f < d.frames.size(); ++f) {
+      const hycol::SafetyFrame& fr = d.frames[f];
+      ASSERT_LT(fr.parent, static_cast<int>(f));
+      const Eigen::Matrix3d rp = fr.parent < 0 ? Eigen::Matrix3d::Identity() : r[static_cast<std::size_t>(fr.parent)];
+      const Eigen::Vector3d pp = fr.parent < 0 ? Eigen::Vector3d::Zero() : p[static_cast<std::size_t>(fr.parent)];
+      const double s = std::sin(q[fr.q]), c = std::cos(q[fr.q]);
+      r[f] = rp * (fr.a + s * fr.b + (1 - c) * fr.c);
+      p[f] = pp + rp * fr.origin;
+      const Eigen::Isometry3d& x = data.link_placement[static_cast<std::size_t>(robot.model.link_index(fr.link))];
+      worst = std::max({worst, (r[f] - x.linear()).cwiseAbs().maxCoeff(), (p[f] - x.translation()).cwiseAbs().maxCoeff()});
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  for (const hycol::SafetyCapsule& c : d.capsules) {
+    if (c.frame < 0) EXPECT_EQ(robot.model.links[0].name, c.body);
+    else EXPECT_EQ(d.frames[static_cast<std::size_t>(c.frame)].link, c.body);
+  }
+}
+
+TEST(SafetyModel, FramesMatchTheKinematicsHookquad) {
+  expect_frames_match_kinematics(hycol::test::bundled_config());
+}
+
+TEST(SafetyModel, FramesMatchTheKinematicsSolo12) {
+  HYCOL_REQUIRE_SHARED();
+  expect_frames_match_kinematics(hycol::test::solo12_config());
+}
+
+TEST(SafetyModel, HookquadMirrorsShareTheTrainedNetworks) {
+  const hycol::Robot robot = hycol::load_robot(hycol::test::bundled_config());
+  const hycol::SafetyModelDescription d = hycol::describe_safety_model(robot);
+  EXPECT_EQ(d.joint_names.size(), 12u);
+  EXPECT_EQ(d.frames.size(), 12u);  // the HAA outputs (no geometry) are frames too
+  EXPECT_EQ(d.capsule_pairs.size(), 28u);
+  ASSERT_EQ(d.networks.size(), 2u);
+  ASSERT_EQ(d.joint_space_pairs.size(), 8u);
+  for (const auto& p : d.joint_space_pairs) {
+    const hycol::SafetyNetwork& n = d.networks[static_cast<std::size_t>(p.network)];
+    EXPECT_EQ(p.mirror_of.empty() ? p.name : p.mirror_of, n.pair) << p.name;
+    EXPECT_EQ(static_cast<int>(p.joints.size()) * 2, n.layers.front());
+  }
+  EXPECT_EQ(d.offset_kind, "certified");
+  for (double t : d.torque_limit) EXPECT_EQ(t, 2.7);  // the URDF's effort limits
+  EXPECT_EQ(d.content_hash.size(), 16u);
+}
+
+// Safety keys of the robot config.
+TEST(SafetyModel, SafetyConfigKeys) {
+  const std::string dir = temp_dir("config");
+  const std::string path = dir + "/robot.yaml";
+  hycol::test::write_file(path, "urdf: x.urdf\nmodels: nets\nsafety:\n  capsule: {d0: 0.03}\n"
+                                "  joint_space: {kv: 0.1, offset: empirical}\n  torque_limit: {default: 2.5, j1: 3}\n");
+  const hycol::RobotConfig c = hycol::load_robot_config(path);
+  EXPECT_EQ(c.models, "nets");
+  EXPECT_EQ(c.safety.capsule.d0, 0.03);
+  EXPECT_EQ(c.safety.capsule.ke, 100.0);
+  EXPECT_EQ(c.safety.joint_space.kv, 0.1);
+  EXPECT_EQ(c.safety.joint_space.d0, 0.2);
+  EXPECT_EQ(c.safety.offset, hycol::RobotConfig::Offset::Empirical);
+  EXPECT_EQ(*c.safety.torque_limit_default, 2.5);
+  EXPECT_EQ(c.safety.torque_limit.at("j1"), 3.0);
+  hycol::test::write_file(path, "urdf: x.urdf\nsafety:\n  torque_limit: 2.7\n");
+  EXPECT_EQ(*hycol::load_robot_config(path).safety.torque_limit_default, 2.7);
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {"safety:\n  capsule: {d0: 0.02, gain: 1}\n", ":3: safety.capsule.gain: unknown key"},
+      {"safety:\n  capsule: {d0: -1}\n", ":3: safety.capsule.d0: must be positive"},
+      {"safety:\n  joint_space: {ke: 0}\n", ":3: safety.joint_space.ke: must be positive"},
+      {"safety:\n  joint_space: {offset: best}\n", ":3: safety.joint_space.offset: expected certified or empirical"},
+      {"safety:\n  torque_limit: [1, 2]\n", ":3: safety.torque_limit: expected a number"},
+      {"safety:\n  torque_limit: {j1: abc}\n", ":3: safety.torque_limit.j1: expected a number"},
+      {"safety:\n  speed: 3\n", ":3: safety.speed: unknown key"},
+      {"models: [a]\n", ":2: models: expected a string"},
+  };
+  for (const auto& [yaml, message] : bad) {
+    hycol::test::write_file(path, "urdf: x.urdf\n" + yaml);
+    const std::string e = hycol::test::input_error([&] { hycol::load_robot_config(path); });
+    EXPECT_NE(e.find(path + message), std::string::npos) << e;
+  }
+}
+
+// ---------------------------------------------------------------- CLI
+
+void expect_same_files(const std::string& name, const std::string& expected_dir, const std::string& dir,
+                       const std::string& hint) {
+  for (const std::string& f : generated_files(name)) {
+    const std::string want = hycol::test::read_file(expected_dir + "/" + f);
+    ASSERT_FALSE(want.empty()) << expected_dir << "/" << f << " is missing; " << hint;
+    EXPECT_TRUE(hycol::test::read_file(dir + "/" + f) == want) << f << " differs; " << hint;
+  }
+}
+
+void expect_fresh(const std::string& robot, const std::string& config) {
+  const std::string dir = temp_dir("regenerated");
+  const auto r = run_cli({"generate", config, "-o", dir});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_same_files(robot, source_path("generated/" + robot), dir,
+                    "generated/" + robot + " is stale: regenerate it with `build/host/host/hycol generate host/robots/" +
+                        robot + "/robot.yaml -o generated/" + robot + "`");
+}
+
+TEST(CliGenerate, CommittedHookquadIsFresh) { expect_fresh("hookquad", hycol::test::bundled_config()); }
+
+TEST(CliGenerate, CommittedSolo12IsFresh) {
+  HYCOL_REQUIRE_SHARED();
+  expect_fresh("solo12", hycol::test::solo12_config());
+}
+
+// A writable copy of the bundled robot (config, URDF, pairs, models).
+std::string copy_hookquad() {
+  const std::string dir = temp_dir("hookquad");
+  const fs::path from = source_path("host/robots/hookquad");
+  for (const char* f : {"robot.yaml", "hookquad.urdf", "pairs.json"}) fs::copy_file(from / f, fs::path(dir) / f);
+  fs::create_directories(fs::path(dir) / "models");
+  for (const auto& e : fs::directory_iterator(from / "models")) fs::copy_file(e.path(), fs::path(dir) / "models" / e.path().filename());
+  return dir;
+}
+
+TEST(CliGenerate, SameInputsSameBytesAndNoAbsolutePaths) {
+  const std::string robot = copy_hookquad();
+  const std::string a = temp_dir("a"), b = temp_dir("b");
+  const auto ra = run_cli({"generate", robot + "/robot.yaml", "-o", a});
+  ASSERT_EQ(ra.exit_code, 0) << ra.err;
+  const auto rb = run_cli({"generate", source_path("host/robots/hookquad/robot.yaml"), "-o", b + "/nested"});
+  ASSERT_EQ(rb.exit_code, 0) << rb.err;
+  expect_same_files("hookquad", a, b + "/nested", "generation is not deterministic or depends on the folder");
+  for (const std::string& f : generated_files("hookquad")) {
+    const std::string text = hycol::test::read_file(a + "/" + f);
+    EXPECT_EQ(text.find(robot), std::string::npos) << f << " names the input folder";
+    EXPECT_EQ(text.find(HYCOL_SOURCE_DIR), std::string::npos) << f << " names the source folder";
+  }
+  // Another offset kind changes the tables and the hash.
+  std::string yaml = hycol::test::read_file(robot + "/robot.yaml");
+  yaml.replace(yaml.find("offset: certified"), 17, "offset: empirical");
+  hycol::test::write_file(robot + "/robot.yaml", yaml);
+  const std::string c = temp_dir("c");
+  ASSERT_EQ(run_cli({"generate", robot + "/robot.yaml", "-o", c}).exit_code, 0);
+  EXPECT_NE(hycol::test::read_file(c + "/hookquad_info.c"), hycol::test::read_file(a + "/hookquad_info.c"));
+}
+
+// Exit 2, one line naming every fragment, nothing on stdout, and the output
+// folder untouched (here: never created).
+void expect_generate_error(const std::string& robot_dir, const std::vector<std::string>& fragments,
+                           const std::vector<std::string>& extra = {}) {
+  const std::string out = temp_dir("out") + "/generated";
+  std::vector<std::string> args{"generate", robot_dir + "/robot.yaml", "-o", out};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = run_cli(args);
+  EXPECT_EQ(r.exit_code, 2) << r.err << r.out;
+  EXPECT_EQ(r.err.rfind("hycol: error: ", 0), 0u) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line: " << r.err;
+  for (const std::string& f : fragments) EXPECT_NE(r.err.find(f), std::string::npos) << "'" << f << "' not in: " << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(out)) << "the output folder was created on error";
+}
+
+void edit_json(const std::string& path, const std::function<void(nlohmann::json&)>& edit) {
+  nlohmann::json j = nlohmann::json::parse(hycol::test::read_file(path));
+  edit(j);
+  hycol::test::write_file(path, j.dump(2));
+}
+
+void edit_text(const std::string& path, const std::string& from, const std::string& to) {
+  std::string text = hycol::test::read_file(path);
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  hycol::test::write_file(path, text);
+}
+
+TEST(CliGenerate, MissingModelFile) {
+  const std::string robot = copy_hookquad();
+  fs::remove(robot + "/models/FL_LOWER_LEG+FL_UPPER_LEG.json");
+  expect_generate_error(robot, {robot + "/models/FL_LOWER_LEG+FL_UPPER_LEG.json: missing", "hycol train",
+                                "--pair 'FL_LOWER_LEG|FL_UPPER_LEG'"});
+}
+
+TEST(CliGenerate, MissingModelFolderAndModelsOption) {
+  const std::string robot = copy_hookquad();
+  fs::rename(robot + "/models", robot + "/nets");
+  expect_generate_error(robot, {robot + "/models/FL_", ": missing"});
+  const std::string out = temp_dir("out");
+  const auto r = run_cli({"generate", robot + "/robot.yaml", "-o", out, "--models", robot + "/nets"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(CliGenerate, WrongModelKind) {
+  const std::string robot = copy_hookquad();
+  edit_json(robot + "/models/FL_UPPER_LEG+base_link.json", [](nlohmann::json& j) { j["model_data"]["kind"] = "fourier"; });
+  expect_generate_error(robot, {"FL_UPPER_LEG+base_link.json: model_data.kind: 'fourier'", "mlp"});
+}
+
+TEST(CliGenerate, ModelTrainedForAnotherPair) {
+  const std::string robot = copy_hookquad();
+  edit_json(robot + "/models/FL_LOWER_LEG+FL_UPPER_LEG.json", [](nlohmann::json& j) { j["joints"] = {"FR_KFE"}; });
+  expect_generate_error(robot, {"FL_LOWER_LEG+FL_UPPER_LEG.json: joints: [FR_KFE]", "another robot or pair"});
+}
+
+TEST(CliGenerate, UnknownSafetyKey) {
+  const std::string robot = copy_hookquad();
+  edit_text(robot + "/robot.yaml", "capsule: {d0: 0.02,", "capsule: {gain: 3, d0: 0.02,");
+  expect_generate_error(robot, {robot + "/robot.yaml:", "safety.capsule.gain: unknown key"});
+}
+
+TEST(CliGenerate, ValueThatDoesNotFitFixedPoint) {
+  {
+    const std::string robot = copy_hookquad();
+    edit_text(robot + "/robot.yaml", "kv: 0.05", "kv: 1e-5");
+    expect_generate_error(robot, {robot + "/robot.yaml: safety.joint_space.kv = 1e-05", "fixed point"});
+  }
+  {
+    const std::string robot = copy_hookquad();
+    edit_text(robot + "/robot.yaml", "offset: certified}", "offset: certified}\n  torque_limit: {FL_KFE: 1e10}");
+    expect_generate_error(robot, {robot + "/robot.yaml: safety.torque_limit.FL_KFE = 1e+10", "even at Q0"});
+  }
+  {
+    const std::string robot = copy_hookquad();
+    edit_text(robot + "/robot.yaml", "offset: certified}", "offset: certified}\n  torque_limit: 3000");
+    expect_generate_error(robot, {"safety.torque_limit = 3000", "Q20"});
+  }
+}
+
+TEST(CliGenerate, CapacityTooSmall) {
+  const std::string robot = copy_hookquad();
+  constexpr int kWide = HYCOL_MLP_MAX_WIDTH + 8;
+  edit_json(robot + "/models/FL_LOWER_LEG+FL_UPPER_LEG.json", [&](nlohmann::json& j) {
+    j["model_data"]["layers"] = {2, kWide, 1};
+    j["model_data"]["parameters"] = std::vector<double>(2 * kWide + kWide + kWide + 1, 0.25);
+  });
+  expect_generate_error(robot, {"FL_LOWER_LEG+FL_UPPER_LEG.json: model_data.layers",
+                                "units in a layer: " + std::to_string(kWide),
+                                "HYCOL_MLP_MAX_WIDTH (" + std::to_string(HYCOL_MLP_MAX_WIDTH) + ", firmware/include/hycol/mlp.h)"});
+}
+
+TEST(CliGenerate, MissingOrStalePairsFile) {
+  {
+    const std::string robot = copy_hookquad();
+    fs::remove(robot + "/pairs.json");
+    expect_generate_error(robot, {robot + "/pairs.json: not found", "hycol pairs"});
+  }
+  {
+    const std::string robot = copy_hookquad();
+    edit_json(robot + "/pairs.json", [](nlohmann::json& j) { std::swap(j["joints"][0], j["joints"][1]); });
+    expect_generate_error(robot, {robot + "/pairs.json: joints", "stale", "hycol pairs"});
+  }
+  {
+    const std::string robot = copy_hookquad();
+    edit_json(robot + "/pairs.json", [](nlohmann::json& j) { j["capsules"]["links"]["FL_LOWER_LEG"]["radius"] = 0.001; });
+    expect_generate_error(robot, {robot + "/pairs.json: capsules.links.FL_LOWER_LEG: does not contain", "stale"});
+  }
+}
+
+TEST(CliGenerate, NameMustBeACIdentifier) {
+  const std::string robot = copy_hookquad();
+  edit_text(robot + "/robot.yaml", "name: hookquad", "name: hook-quad");
+  expect_generate_error(robot, {robot + "/robot.yaml: name: 'hook-quad' is not a C identifier"});
+}
+
+TEST(CliGenerate, AFailedRunLeavesThePreviousFiles) {
+  const std::string robot = copy_hookquad();
+  const std::string out = temp_dir("out");
+  ASSERT_EQ(run_cli({"generate", robot + "/robot.yaml", "-o", out}).exit_code, 0);
+  std::vector<std::string> before;
+  for (const std::string& f : generated_files("hookquad")) before.push_back(hycol::test::read_file(out + "/" + f));
+  edit_json(robot + "/models/FL_UPPER_LEG+base_link.json", [](nlohmann::json& j) { j["model_data"]["kind"] = "svm"; });
+  EXPECT_EQ(run_cli({"generate", robot + "/robot.yaml", "-o", out}).exit_code, 2);
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(out)) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 4u) << "temporary or extra files left";
+  for (std::size_t i = 0; i < before.size(); ++i)
+    EXPECT_TRUE(hycol::test::read_file(out + "/" + generated_files("hookquad")[i]) == before[i]);
+}
+
+}  // namespace

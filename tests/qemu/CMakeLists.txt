@@ -1,0 +1,193 @@
+# Golden-vector tests of the firmware model library on Cortex-M under QEMU
+# (docs/cortex-m.md).
+#
+# Host build: hycol-fw-golden, the generator of the golden vectors (the host
+#   build of the firmware library + every generated model).
+# Cross build (cortex-m4f / cortex-m3): per generated model a runner ELF
+#   (golden_runner.c + HYCOL_GOLDEN_DIR/golden_<name>.c) run by ctest under
+#   QEMU (label qemu), and size probes reported by ctest (label size).
+
+# ---------------------------------------------------------------- models
+include(HycolGenerated OPTIONAL) # hycol_generated_model()
+# Every folder of generated/ with a hycol_model_<name>.h is a model; its
+# library hycol_model_<name> is reused when another part of the build made it.
+file(GLOB hycol_golden_headers CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/generated/*/hycol_model_*.h")
+set(hycol_golden_models "")
+foreach(header IN LISTS hycol_golden_headers)
+  get_filename_component(dir "${header}" DIRECTORY)
+  get_filename_component(file "${header}" NAME_WE)
+  string(REGEX REPLACE "^hycol_model_" "" name "${file}")
+  if(NOT TARGET hycol_model_${name})
+    if(COMMAND hycol_generated_model)
+      hycol_generated_model(${name} "${dir}")
+    else()
+      file(GLOB sources CONFIGURE_DEPENDS "${dir}/*.c")
+      add_library(hycol_model_${name} STATIC ${sources})
+      target_include_directories(hycol_model_${name} PUBLIC "${dir}")
+      target_link_libraries(hycol_model_${name} PUBLIC hycol_fw_model)
+      set_target_properties(hycol_model_${name} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+    endif()
+  endif()
+  file(STRINGS "${header}" has_q REGEX "hycol_${name}_q[^a-zA-Z0-9_]")
+  if(has_q)
+    set(hycol_golden_has_q_${name} 1)
+  else()
+    set(hycol_golden_has_q_${name} 0)
+  endif()
+  set(hycol_golden_header_${name} "${header}")
+  list(APPEND hycol_golden_models ${name})
+endforeach()
+
+# Does the firmware library have the fixed-point path yet?
+get_target_property(hycol_fw_sources hycol_fw_model SOURCES)
+set(HYCOL_GOLDEN_LIBRARY_HAS_Q 0)
+if(hycol_fw_sources MATCHES "model_q\\.c")
+  set(HYCOL_GOLDEN_LIBRARY_HAS_Q 1)
+endif()
+
+if(NOT hycol_golden_models)
+  message(STATUS "hycol: generated/ holds no model yet: no golden vectors (hycol-fw-golden, QEMU runners)")
+endif()
+
+# ------------------------------------------------------------------ host
+if(NOT CMAKE_CROSSCOMPILING)
+  # Errors of libm and of the float path's sincos/tanh (hycol/fast_math_f32.h).
+  add_executable(hycol-fw-mathbench EXCLUDE_FROM_ALL math_bench.c)
+  set_target_properties(hycol-fw-mathbench PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(hycol-fw-mathbench PRIVATE -Wall -Wextra)
+  target_include_directories(hycol-fw-mathbench PRIVATE "${PROJECT_SOURCE_DIR}/firmware/include")
+  target_link_libraries(hycol-fw-mathbench PRIVATE m)
+  if(NOT hycol_golden_models)
+    return()
+  endif()
+  set(includes "")
+  set(entries "")
+  set(targets "")
+  foreach(name IN LISTS hycol_golden_models)
+    string(APPEND includes "#include \"${hycol_golden_header_${name}}\"\n")
+    if(hycol_golden_has_q_${name} AND HYCOL_GOLDEN_LIBRARY_HAS_Q)
+      string(APPEND entries " X(${name}, &hycol_${name}_info, &hycol_${name}_f32, &hycol_${name}_q)")
+    else()
+      string(APPEND entries " X(${name}, &hycol_${name}_info, &hycol_${name}_f32, 0)")
+    endif()
+    list(APPEND targets hycol_model_${name})
+  endforeach()
+  file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/golden_models.h" CONTENT
+"/* Written by tests/qemu/CMakeLists.txt: the generated models linked into hycol-fw-golden. */
+#ifndef HYCOL_GOLDEN_MODELS_H
+#define HYCOL_GOLDEN_MODELS_H
+@includes@#define HYCOL_GOLDEN_MODELS(X)@entries@
+#endif
+" @ONLY)
+  add_executable(hycol-fw-golden golden_gen.c)
+  target_include_directories(hycol-fw-golden PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}")
+  target_compile_definitions(hycol-fw-golden PRIVATE HYCOL_GOLDEN_HAVE_Q=${HYCOL_GOLDEN_LIBRARY_HAS_Q})
+  target_compile_options(hycol-fw-golden PRIVATE -Wall -Wextra -pedantic)
+  set_target_properties(hycol-fw-golden PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_link_libraries(hycol-fw-golden PRIVATE hycol_fw_model ${targets} m)
+  return()
+endif()
+
+# ----------------------------------------------------------------- cross
+set(HYCOL_GOLDEN_DIR "" CACHE PATH "Folder with the golden_<name>.c written by hycol-fw-golden (boards/qemu-mps2/check.sh)")
+set(HYCOL_FW_PATHS "f32" CACHE STRING "Paths the QEMU runners check: f32 and/or q (a list)")
+
+set(run_f32 0)
+set(run_q 0)
+if("f32" IN_LIST HYCOL_FW_PATHS)
+  set(run_f32 1)
+endif()
+if("q" IN_LIST HYCOL_FW_PATHS)
+  if(HYCOL_GOLDEN_LIBRARY_HAS_Q)
+    set(run_q 1)
+  else()
+    message(WARNING "hycol: HYCOL_FW_PATHS has q but firmware/ has no model_q.c yet: fixed-point path not tested")
+  endif()
+endif()
+
+# Elementary functions: cost per call (newlib vs hycol/fast_math_f32.h) and errors.
+hycol_qemu_executable(hycol-qemu-mathbench math_bench.c)
+target_compile_options(hycol-qemu-mathbench PRIVATE -Wall -Wextra)
+target_include_directories(hycol-qemu-mathbench PRIVATE "${PROJECT_SOURCE_DIR}/firmware/include")
+set_target_properties(hycol-qemu-mathbench PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME qemu.mathbench COMMAND hycol-qemu-mathbench)
+set_tests_properties(qemu.mathbench PROPERTIES LABELS "qemu;bench" TIMEOUT ${HYCOL_QEMU_TIMEOUT})
+
+# Size probes: the same startup with and without one evaluation of the
+# model; the difference is what the library + model (+ the libm they pull
+# in) cost in flash and static RAM.
+hycol_qemu_executable(hycol-size-base size_probe.c)
+target_compile_definitions(hycol-size-base PRIVATE HYCOL_PROBE_BASE=1)
+target_link_libraries(hycol-size-base PRIVATE hycol_fw_model)
+
+foreach(name IN LISTS hycol_golden_models)
+  set(path_f32 ${run_f32})
+  set(path_q ${run_q})
+  if(NOT hycol_golden_has_q_${name})
+    set(path_q 0)
+  endif()
+  set(golden "${HYCOL_GOLDEN_DIR}/golden_${name}.c")
+  set(HYCOL_GOLDEN_COUNT_${name} 64)
+  if(EXISTS "${golden}")
+    file(STRINGS "${golden}" count_line REGEX "^ \\* [0-9]+ configurations")
+    if(count_line MATCHES "([0-9]+) configurations")
+      set(HYCOL_GOLDEN_COUNT_${name} ${CMAKE_MATCH_1})
+    endif()
+  endif()
+  if(NOT path_f32 AND NOT path_q)
+    add_test(NAME qemu.golden.${name} COMMAND ${CMAKE_COMMAND} -E echo
+      "${name}: nothing to check on this core (HYCOL_FW_PATHS '${HYCOL_FW_PATHS}', fixed-point path in firmware/: ${HYCOL_GOLDEN_LIBRARY_HAS_Q}, fixed-point tables: ${hycol_golden_has_q_${name}})")
+    set_tests_properties(qemu.golden.${name} PROPERTIES LABELS qemu WILL_FAIL TRUE)
+  elseif(HYCOL_GOLDEN_DIR AND EXISTS "${golden}")
+    hycol_qemu_executable(hycol-golden-${name} golden_runner.c "${golden}")
+    target_include_directories(hycol-golden-${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+    target_compile_definitions(hycol-golden-${name} PRIVATE HYCOL_GOLDEN_MODEL=${name}
+      "HYCOL_GOLDEN_MODEL_HEADER=\"hycol_model_${name}.h\"" HYCOL_GOLDEN_F32=${path_f32} HYCOL_GOLDEN_Q=${path_q})
+    target_compile_options(hycol-golden-${name} PRIVATE -Wall -Wextra -Wdouble-promotion -Werror)
+    target_link_libraries(hycol-golden-${name} PRIVATE hycol_fw_model hycol_model_${name})
+    add_test(NAME qemu.golden.${name} COMMAND hycol-golden-${name})
+    set_tests_properties(qemu.golden.${name} PROPERTIES LABELS qemu TIMEOUT ${HYCOL_QEMU_TIMEOUT}
+      FAIL_REGULAR_EXPRESSION "FAIL")
+
+    # Per-function instruction profile (not a test): cmake --build ... --target profile-<name>
+    hycol_qemu_executable(hycol-profile-${name} EXCLUDE_FROM_ALL profile_main.c "${golden}")
+    target_include_directories(hycol-profile-${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+    target_compile_definitions(hycol-profile-${name} PRIVATE HYCOL_GOLDEN_MODEL=${name}
+      "HYCOL_GOLDEN_MODEL_HEADER=\"hycol_model_${name}.h\"" HYCOL_GOLDEN_F32=${path_f32} HYCOL_GOLDEN_Q=${path_q})
+    target_link_libraries(hycol-profile-${name} PRIVATE hycol_fw_model hycol_model_${name})
+    set(phases "")
+    if(path_f32)
+      list(APPEND phases f32-typical f32-worst)
+    endif()
+    if(path_q)
+      list(APPEND phases q-typical q-worst)
+    endif()
+    string(REPLACE ";" "," phases "${phases}")
+    find_package(Python3 COMPONENTS Interpreter)
+    if(Python3_Interpreter_FOUND)
+      add_custom_target(profile-${name}
+        COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/profile.py" --qemu "${HYCOL_QEMU_SYSTEM_ARM}"
+          --machine ${HYCOL_QEMU_MACHINE} --elf $<TARGET_FILE:hycol-profile-${name}> --phases ${phases}
+          --evaluations ${HYCOL_GOLDEN_COUNT_${name}}
+        DEPENDS hycol-profile-${name} USES_TERMINAL)
+    endif()
+  else()
+    # Not silently skipped: the test fails and says how to make the vectors.
+    add_test(NAME qemu.golden.${name} COMMAND ${CMAKE_COMMAND} -E echo
+      "no golden vectors ${golden}: run boards/qemu-mps2/check.sh HOST_BUILD_DIR, or configure with -DHYCOL_GOLDEN_DIR=...")
+    set_tests_properties(qemu.golden.${name} PROPERTIES LABELS qemu WILL_FAIL TRUE)
+  endif()
+
+  if(NOT path_f32 AND NOT path_q)
+    continue()
+  endif()
+  hycol_qemu_executable(hycol-size-${name} size_probe.c)
+  target_compile_definitions(hycol-size-${name} PRIVATE HYCOL_PROBE_MODEL=${name}
+    "HYCOL_PROBE_MODEL_HEADER=\"hycol_model_${name}.h\"" HYCOL_PROBE_F32=${path_f32} HYCOL_PROBE_Q=${path_q})
+  target_link_libraries(hycol-size-${name} PRIVATE hycol_fw_model hycol_model_${name})
+  add_test(NAME size.${name}
+    COMMAND ${CMAKE_COMMAND} "-DSIZE=${CMAKE_SIZE}" "-DBASE=$<TARGET_FILE:hycol-size-base>"
+      "-DPROBE=$<TARGET_FILE:hycol-size-${name}>" "-DOBJECTS=$<TARGET_FILE:hycol_fw_model>;$<TARGET_FILE:hycol_model_${name}>"
+      "-DMODEL=${name}" "-DCORE=${HYCOL_QEMU_MACHINE}" -P "${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake")
+  set_tests_properties(size.${name} PROPERTIES LABELS size)
+endforeach()
