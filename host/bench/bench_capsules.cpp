@@ -85,13 +85,6 @@ void place_all(const CapsuleScene& s, const hycol::Data& data, std::vector<hycol
                              data.link_placement[static_cast<std::size_t>(s.capsules.bodies[b].link)]);
 }
 
-fcl::Transform3d capsule_frame(const hycol::Capsule<double>& c) {
-  fcl::Transform3d x = fcl::Transform3d::Identity();
-  x.translation() = 0.5 * (c.a + c.b);
-  const Eigen::Vector3d axis = c.b - c.a;
-  if (axis.norm() > 0) x.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
-  return x;
-}
 
 void one_pair_distance_and_jacobian(benchmark::State& state) {
   const CapsuleScene* s = scene_or_skip(state);
@@ -178,7 +171,7 @@ void all_pairs_fcl_capsule(benchmark::State& state, bool legs_only) {
   for (const auto& fit : s->capsules.fits) {
     const double length = (fit.capsule.b - fit.capsule.a).norm();
     objects.push_back(std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Capsuled>(fit.capsule.radius, length)));
-    local.push_back(capsule_frame(fit.capsule));
+    local.push_back(hycol::bench::capsule_frame(fit.capsule));
   }
   fcl::DistanceRequestd request;
   request.enable_nearest_points = true;

@@ -157,13 +157,6 @@ void host_reference(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(reference.evaluate(s->q_double[i++ & (kConfigurations - 1)]).tau);
 }
 
-fcl::Transform3d capsule_frame(const hycol::Capsule<double>& c) {
-  fcl::Transform3d x = fcl::Transform3d::Identity();
-  x.translation() = 0.5 * (c.a + c.b);
-  const Eigen::Vector3d axis = c.b - c.a;
-  if (axis.norm() > 0) x.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
-  return x;
-}
 
 // (a) FK + FCL fcl::Capsule distance with nearest points, for the same
 // capsule pairs with the same capsules; no Jacobian, no network, no torque.
@@ -177,7 +170,7 @@ void fcl_capsules(benchmark::State& state) {
   for (const hycol::SafetyCapsule& c : s->description.capsules) {
     const double length = (c.capsule.b - c.capsule.a).norm();
     objects.push_back(std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Capsuled>(c.capsule.radius, length)));
-    local.push_back(capsule_frame(c.capsule));
+    local.push_back(hycol::bench::capsule_frame(c.capsule));
     link.push_back(static_cast<std::size_t>(model.link_index(c.body)));
   }
   fcl::DistanceRequestd request;

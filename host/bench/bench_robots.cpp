@@ -45,4 +45,12 @@ std::vector<Eigen::VectorXd> random_configurations(const Model& model, int count
   return out;
 }
 
+fcl::Transform3d capsule_frame(const Capsule<double>& c) {
+  fcl::Transform3d x = fcl::Transform3d::Identity();
+  x.translation() = 0.5 * (c.a + c.b);
+  const Eigen::Vector3d axis = c.b - c.a;
+  if (axis.norm() > 0) x.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+  return x;
+}
+
 }  // namespace hycol::bench

@@ -5,6 +5,9 @@
 #include <string>
 #include <vector>
 
+#include <fcl/math/geometry.h>
+
+#include "hycol/capsule.hpp"
 #include "hycol/robot_config.hpp"
 
 namespace hycol::bench {
@@ -15,5 +18,8 @@ const Robot* hookquad(std::string* error);
 
 // `count` configurations uniform in the sampling ranges, fixed seed.
 std::vector<Eigen::VectorXd> random_configurations(const Model& model, int count, unsigned seed);
+
+// The frame of an fcl::Capsule (centred, along z) that coincides with `c`.
+fcl::Transform3d capsule_frame(const Capsule<double>& c);
 
 }  // namespace hycol::bench
