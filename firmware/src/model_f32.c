@@ -338,13 +338,25 @@ static void capsule_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t p
   }
 }
 
+/* d = d̂(s ⊙ q_R) - d_off; the gradient only when the pair is active (the
+ * backward pass costs as much as the forward one), else on demand in
+ * hycol_pair_jacobian_f32. */
 static int32_t joint_space_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t index, const float* q) {
   const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
+  const hycol_mlp_f32* net = &m->networks[p->network];
   float input[HYCOL_MLP_MAX_JOINTS], value, gradient[HYCOL_MLP_MAX_JOINTS];
   for (uint32_t k = 0; k < p->joint_count; ++k) input[k] = (float)p->signs[k] * q[p->joints[k]];
-  const int32_t rc = hycol_mlp_f32_evaluate(&m->networks[p->network], input, &value, gradient);
+  hycol_mlp_f32_scratch scratch;
+  int32_t rc = hycol_mlp_f32_forward(net, input, &scratch, &value);
   if (rc != HYCOL_MLP_OK) return rc == HYCOL_MLP_ERROR_INPUT ? HYCOL_ERROR_INPUT : HYCOL_ERROR_NUMERIC;
-  d->distance[m->capsule_pair_count + index] = value - p->offset;
+  const float distance = value - p->offset;
+  d->distance[m->capsule_pair_count + index] = distance;
+  if (!(distance < m->joint_space_gains.d0)) {
+    for (uint32_t k = 0; k < p->joint_count; ++k) d->gradient[index][k] = 0.0f;
+    return HYCOL_OK;
+  }
+  rc = hycol_mlp_f32_gradient(net, &scratch, gradient);
+  if (rc != HYCOL_MLP_OK) return HYCOL_ERROR_NUMERIC;
   for (uint32_t k = 0; k < p->joint_count; ++k) d->gradient[index][k] = (float)p->signs[k] * gradient[k];
   return HYCOL_OK;
 }
@@ -391,11 +403,27 @@ static void jacobian_terms(const hycol_model_f32* m, const hycol_data_f32* d, ui
   }
 }
 
+/* An inactive joint-space pair's gradient, from the q of the evaluation. */
+static int32_t joint_space_gradient(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t index,
+                                    float* gradient) {
+  const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
+  float input[HYCOL_MLP_MAX_JOINTS], value, g[HYCOL_MLP_MAX_JOINTS];
+  for (uint32_t k = 0; k < p->joint_count; ++k) input[k] = (float)p->signs[k] * d->q[p->joints[k]];
+  if (hycol_mlp_f32_evaluate(&m->networks[p->network], input, &value, g) != HYCOL_MLP_OK) return HYCOL_ERROR_NUMERIC;
+  for (uint32_t k = 0; k < p->joint_count; ++k) gradient[k] = (float)p->signs[k] * g[k];
+  return HYCOL_OK;
+}
+
 int32_t hycol_pair_jacobian_f32(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, float* row) {
   if (m == 0 || d == 0 || row == 0) return HYCOL_ERROR_ARGUMENT;
   if (pair >= (uint32_t)m->capsule_pair_count + m->joint_space_pair_count) return HYCOL_ERROR_ARGUMENT;
   sparse_row terms;
   jacobian_terms(m, d, pair, &terms);
+  if (pair >= m->capsule_pair_count &&
+      !(d->distance[pair] < m->joint_space_gains.d0)) { /* inactive: no gradient yet */
+    const int32_t rc = joint_space_gradient(m, d, pair - m->capsule_pair_count, terms.value);
+    if (rc != HYCOL_OK) return rc;
+  }
   for (uint32_t j = 0; j < m->joint_count && j < HYCOL_MAX_JOINTS; ++j) row[j] = 0.0f;
   for (uint32_t k = 0; k < terms.count; ++k) row[terms.joint[k]] += terms.value[k];
   return HYCOL_OK;
@@ -423,6 +451,7 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
     if (v != 0 && !(v[j] >= -HYCOL_MAX_ABS_V && v[j] <= HYCOL_MAX_ABS_V)) return fail(d, HYCOL_ERROR_INPUT);
   }
 
+  for (uint32_t j = 0; j < m->joint_count; ++j) d->q[j] = q[j];
   forward_kinematics(m, d, q);
   place_capsules(m, d);
   for (uint32_t i = 0; i < m->capsule_pair_count; ++i) capsule_pair(m, d, i);

@@ -42,7 +42,19 @@ typedef struct {
 /* Parameters a shape needs, or 0 when the shape is invalid. */
 uint32_t hycol_mlp_parameter_count(const hycol_mlp_f32* net);
 
-/* d̂(q) into *distance and, when gradient is not null, ∂d̂/∂q (n = sizes[0] / 2
+/* The activations of one evaluation, kept for the gradient. */
+typedef struct {
+  float activation[HYCOL_MLP_MAX_LAYERS][HYCOL_MLP_MAX_WIDTH];
+} hycol_mlp_f32_scratch;
+
+/* d̂(q) into *distance, the activations into *scratch. */
+int32_t hycol_mlp_f32_forward(const hycol_mlp_f32* net, const float* q, hycol_mlp_f32_scratch* scratch,
+                              float* distance);
+
+/* ∂d̂/∂q (n values) from the scratch of a forward pass of the same network. */
+int32_t hycol_mlp_f32_gradient(const hycol_mlp_f32* net, const hycol_mlp_f32_scratch* scratch, float* gradient);
+
+/* Both: d̂(q) into *distance and, when gradient is not null, ∂d̂/∂q (n = sizes[0] / 2
  * values). Returns HYCOL_MLP_OK or a negative code; outputs are untouched
  * on error. */
 int32_t hycol_mlp_f32_evaluate(const hycol_mlp_f32* net, const float* q, float* distance, float* gradient);

@@ -145,8 +145,11 @@ typedef struct {
   float witness_a[HYCOL_MAX_CAPSULE_PAIRS][3]; /* capsule pairs: witness point on capsule a, world */
   float witness_b[HYCOL_MAX_CAPSULE_PAIRS][3];
   float normal[HYCOL_MAX_CAPSULE_PAIRS][3]; /* unit, from a's segment to b's */
-  float gradient[HYCOL_MAX_JOINT_SPACE_PAIRS][HYCOL_MLP_MAX_JOINTS]; /* ∂d/∂q_R of joint-space pairs (signs applied) */
+  float gradient[HYCOL_MAX_JOINT_SPACE_PAIRS][HYCOL_MLP_MAX_JOINTS]; /* ∂d/∂q_R of the active joint-space pairs
+                                                   (signs applied; 0 for inactive ones, whose row
+                                                   hycol_pair_jacobian_f32 computes on demand) */
   float tau[HYCOL_MAX_JOINTS];              /* saturated safety torque, N·m */
+  float q[HYCOL_MAX_JOINTS];                /* the joint positions of the last evaluation */
   uint8_t active[HYCOL_MAX_PAIRS];          /* pair indices with d < d0, ascending */
   uint8_t active_count;
   uint32_t saturated;                       /* bit j: tau[j] was saturated */
