@@ -24,6 +24,8 @@ using nlohmann::json;
 namespace hycol {
 namespace {
 
+std::string model_file_content(const std::string& path);
+
 // firmware/src/crc_stream.h hashes at most 128 bytes of a name.
 constexpr std::size_t kMaxNameLength = 127;
 
@@ -390,19 +392,29 @@ struct Builder {
   }
 
   void collect_inputs() {
-    d.inputs.push_back({input_name(d.config_path, ""), d.config_path});
-    d.inputs.push_back({input_name(robot.urdf_path, robot.config.urdf), robot.urdf_path});
+    d.inputs.push_back({input_name(d.config_path, ""), d.config_path, ""});
+    d.inputs.push_back({input_name(robot.urdf_path, robot.config.urdf), robot.urdf_path, ""});
     std::set<std::string> seen;
     for (const CollisionElement& e : model.collision) {
       const auto* mesh = std::get_if<Mesh>(&e.shape);
       if (!mesh || !seen.insert(mesh->path).second) continue;
-      d.inputs.push_back({input_name(mesh->path, mesh->uri), mesh->path});
+      d.inputs.push_back({input_name(mesh->path, mesh->uri), mesh->path, ""});
     }
-    d.inputs.push_back({input_name(d.pairs_path, ""), d.pairs_path});
-    for (const SafetyNetwork& n : d.networks) d.inputs.push_back({input_name(n.file, ""), n.file});
+    d.inputs.push_back({input_name(d.pairs_path, ""), d.pairs_path, ""});
+    for (const SafetyNetwork& n : d.networks) d.inputs.push_back({input_name(n.file, ""), n.file, model_file_content(n.file)});
     d.content_hash = safety_content_hash(d.generator_version, d.inputs);
   }
 };
+
+// What of a `hycol train` model file the tables are made of, as canonical
+// JSON: not its timings (sample_seconds, train_seconds, evaluation_ns, ...).
+std::string model_file_content(const std::string& path) {
+  const nlohmann::json m = nlohmann::json::parse(read_bytes(path));
+  nlohmann::json used = nlohmann::json::object();
+  for (const char* key : {"pair", "joints", "model_data", "offset_certified", "offset_empirical"})
+    if (m.contains(key)) used[key] = m.at(key);
+  return used.dump();
+}
 
 }  // namespace
 
@@ -426,7 +438,7 @@ std::string safety_content_hash(const std::string& generator_version, const std:
   h.update(generator_version);
   h.update(std::string(1, '\0'));
   for (const SafetyInput& in : inputs) {
-    const std::string bytes = read_bytes(in.path);
+    const std::string bytes = in.content.empty() ? read_bytes(in.path) : in.content;
     h.update(in.name);
     h.update(std::string(1, '\0'));
     std::string size(8, '\0');

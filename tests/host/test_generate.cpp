@@ -239,6 +239,26 @@ TEST(CliGenerate, SameInputsSameBytesAndNoAbsolutePaths) {
   EXPECT_NE(hycol::test::read_file(c + "/hookquad_info.c"), hycol::test::read_file(a + "/hookquad_info.c"));
 }
 
+// A retrained model file with the same weights differs only in its timings:
+// the same tables and hash. Another weight changes both.
+TEST(CliGenerate, ModelFileTimingsDoNotChangeTheTables) {
+  const std::string robot = copy_hookquad();
+  const std::string a = temp_dir("timings-a"), b = temp_dir("timings-b"), c = temp_dir("timings-c");
+  ASSERT_EQ(run_cli({"generate", robot + "/robot.yaml", "-o", a}).exit_code, 0);
+  const std::string model = robot + "/models/FL_UPPER_LEG+base_link.json";
+  nlohmann::json j = nlohmann::json::parse(hycol::test::read_file(model));
+  j["train_seconds"] = j["train_seconds"].get<double>() + 12.5;
+  j["evaluation_ns"] = 1.0;
+  hycol::test::write_file(model, j.dump(2));
+  ASSERT_EQ(run_cli({"generate", robot + "/robot.yaml", "-o", b}).exit_code, 0);
+  expect_same_files("hookquad", a, b, "a model file's timings changed the generated files");
+  j["model_data"]["parameters"][0] = j["model_data"]["parameters"][0].get<double>() + 1e-3;
+  hycol::test::write_file(model, j.dump(2));
+  ASSERT_EQ(run_cli({"generate", robot + "/robot.yaml", "-o", c}).exit_code, 0);
+  EXPECT_NE(hycol::test::read_file(c + "/hookquad_info.c"), hycol::test::read_file(a + "/hookquad_info.c"));
+  EXPECT_NE(hycol::test::read_file(c + "/hookquad_f32.c"), hycol::test::read_file(a + "/hookquad_f32.c"));
+}
+
 // Exit 2, one line naming every fragment, nothing on stdout, and the output
 // folder untouched (here: never created).
 void expect_generate_error(const std::string& robot_dir, const std::vector<std::string>& fragments,

@@ -64,6 +64,10 @@ struct SafetyJointSpacePair {
 struct SafetyInput {
   std::string name;                  // relative to the config (a package file: its package:// URL)
   std::string path;                  // on this machine
+  // When not empty, hashed instead of the file's bytes: for a model file, the
+  // parts the tables are made of (pair, joints, network, offsets), so that
+  // retraining to the same weights gives the same hash (its timings differ).
+  std::string content;
 };
 
 struct SafetyModelDescription {
