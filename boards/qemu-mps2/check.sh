@@ -29,10 +29,8 @@ for tool in arm-none-eabi-gcc qemu-system-arm cmake ctest ninja; do
 done
 
 gen=$host_build/tests/qemu/hycol-fw-golden
-if [[ ! -x $gen ]]; then
-  say "building hycol-fw-golden in $host_build"
-  cmake --build "$host_build" --target hycol-fw-golden || { echo "check.sh: cannot build hycol-fw-golden (does generated/ hold a model?)" >&2; exit 1; }
-fi
+# Always (a no-op when up to date): a stale generator would write vectors of old tables.
+cmake --build "$host_build" --target hycol-fw-golden >/dev/null || { echo "check.sh: cannot build hycol-fw-golden in $host_build" >&2; exit 1; }
 mkdir -p "$golden_dir"
 say "golden vectors -> $golden_dir"
 "$gen" --out "$golden_dir" --count "$count" || { echo "check.sh: hycol-fw-golden failed" >&2; exit 1; }

@@ -74,9 +74,11 @@ uint32_t hycol_model_f32_crc32(const hycol_model_f32* m) {
   }
   crc = crc_gains(crc, &m->capsule_gains);
   crc = crc_gains(crc, &m->joint_space_gains);
-  if (m->torque_limit != 0) crc = crc_f32s(crc, m->torque_limit, m->joint_count);
-  for (uint32_t i = 0; m->joint_names != 0 && i < m->joint_count; ++i) crc = crc_string(crc, m->joint_names[i]);
-  const uint32_t pairs = (uint32_t)m->capsule_pair_count + m->joint_space_pair_count;
+  const uint32_t joints = m->joint_count <= HYCOL_MAX_JOINTS ? m->joint_count : HYCOL_MAX_JOINTS;
+  if (m->torque_limit != 0) crc = crc_f32s(crc, m->torque_limit, joints);
+  for (uint32_t i = 0; m->joint_names != 0 && i < joints; ++i) crc = crc_string(crc, m->joint_names[i]);
+  uint32_t pairs = (uint32_t)m->capsule_pair_count + m->joint_space_pair_count;
+  if (pairs > HYCOL_MAX_PAIRS) pairs = HYCOL_MAX_PAIRS;
   for (uint32_t i = 0; m->pair_names != 0 && i < pairs; ++i) crc = crc_string(crc, m->pair_names[i]);
   return crc;
 }
@@ -92,48 +94,59 @@ static int frame_depth_ok(const hycol_model_f32* m, uint32_t frame) {
   return 1;
 }
 
-int32_t hycol_model_f32_check(const hycol_model_f32* m) {
-  if (m == 0 || m->info == 0) return HYCOL_ERROR_ARGUMENT;
+/* Every count, index and value the evaluation relies on: run by the check
+ * and again by every evaluation (cheap next to it), so that tables that were
+ * never checked, or changed after it, give HYCOL_ERROR_MODEL and never an
+ * out-of-bounds access. */
+static int tables_ok(const hycol_model_f32* m) {
   if (m->joint_count < 1u || m->joint_count > HYCOL_MAX_JOINTS || m->frame_count > HYCOL_MAX_FRAMES ||
       m->capsule_count > HYCOL_MAX_CAPSULES || m->capsule_pair_count > HYCOL_MAX_CAPSULE_PAIRS ||
       m->network_count > HYCOL_MAX_NETWORKS || m->joint_space_pair_count > HYCOL_MAX_JOINT_SPACE_PAIRS)
-    return HYCOL_ERROR_MODEL;
-  if (m->joint_names == 0 || m->pair_names == 0 || m->torque_limit == 0) return HYCOL_ERROR_MODEL;
+    return 0;
+  if (m->joint_names == 0 || m->pair_names == 0 || m->torque_limit == 0) return 0;
   if ((m->frame_count > 0u && m->frames == 0) || (m->capsule_count > 0u && m->capsules == 0) ||
       (m->capsule_pair_count > 0u && m->capsule_pairs == 0) || (m->network_count > 0u && m->networks == 0) ||
       (m->joint_space_pair_count > 0u && m->joint_space_pairs == 0))
-    return HYCOL_ERROR_MODEL;
+    return 0;
   for (uint32_t i = 0; i < m->frame_count; ++i) {
     const hycol_frame_f32* f = &m->frames[i];
-    if ((f->parent != HYCOL_ROOT_FRAME && f->parent >= i) || f->joint >= m->joint_count) return HYCOL_ERROR_MODEL;
-    if (!frame_depth_ok(m, i)) return HYCOL_ERROR_MODEL;
+    if ((f->parent != HYCOL_ROOT_FRAME && f->parent >= i) || f->joint >= m->joint_count) return 0;
+    if (!frame_depth_ok(m, i)) return 0;
   }
   for (uint32_t i = 0; i < m->capsule_count; ++i) {
     const hycol_capsule_f32* c = &m->capsules[i];
-    if (c->frame != HYCOL_ROOT_FRAME && c->frame >= m->frame_count) return HYCOL_ERROR_MODEL;
-    if (!finite_nonnegative(c->radius)) return HYCOL_ERROR_MODEL;
+    if (c->frame != HYCOL_ROOT_FRAME && c->frame >= m->frame_count) return 0;
+    if (!finite_nonnegative(c->radius)) return 0;
   }
   for (uint32_t i = 0; i < m->capsule_pair_count; ++i)
     if (m->capsule_pairs[i].capsule_a >= m->capsule_count || m->capsule_pairs[i].capsule_b >= m->capsule_count)
-      return HYCOL_ERROR_MODEL;
+      return 0;
   for (uint32_t i = 0; i < m->network_count; ++i)
-    if (m->networks[i].parameters == 0 || hycol_mlp_parameter_count(&m->networks[i]) == 0u) return HYCOL_ERROR_MODEL;
+    if (m->networks[i].parameters == 0 || hycol_mlp_parameter_count(&m->networks[i]) == 0u) return 0;
   for (uint32_t i = 0; i < m->joint_space_pair_count; ++i) {
     const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[i];
-    if (p->network >= m->network_count) return HYCOL_ERROR_MODEL;
+    if (p->network >= m->network_count) return 0;
     if (p->joint_count < 1u || p->joint_count > HYCOL_MLP_MAX_JOINTS ||
         m->networks[p->network].sizes[0] != 2u * p->joint_count)
-      return HYCOL_ERROR_MODEL;
+      return 0;
     for (uint32_t k = 0; k < p->joint_count; ++k)
-      if (p->joints[k] >= m->joint_count || (p->signs[k] != 1 && p->signs[k] != -1)) return HYCOL_ERROR_MODEL;
-    if (!isfinite(p->offset)) return HYCOL_ERROR_MODEL;
+      if (p->joints[k] >= m->joint_count || (p->signs[k] != 1 && p->signs[k] != -1)) return 0;
+    if (!isfinite(p->offset)) return 0;
   }
   const hycol_gains_f32* gains[2] = {&m->capsule_gains, &m->joint_space_gains};
   for (uint32_t i = 0; i < 2u; ++i)
-    if (!finite_nonnegative(gains[i]->d0) || !finite_nonnegative(gains[i]->ke) || !finite_nonnegative(gains[i]->kv))
-      return HYCOL_ERROR_MODEL;
+    /* d0 of any sign (below zero only overlaps activate; the generator
+     * writes positive ones), gains not negative. */
+    if (!isfinite(gains[i]->d0) || !finite_nonnegative(gains[i]->ke) || !finite_nonnegative(gains[i]->kv))
+      return 0;
   for (uint32_t j = 0; j < m->joint_count; ++j)
-    if (!(isfinite(m->torque_limit[j]) && m->torque_limit[j] > 0.0f)) return HYCOL_ERROR_MODEL;
+    if (!(isfinite(m->torque_limit[j]) && m->torque_limit[j] > 0.0f)) return 0;
+  return 1;
+}
+
+int32_t hycol_model_f32_check(const hycol_model_f32* m) {
+  if (m == 0 || m->info == 0) return HYCOL_ERROR_ARGUMENT;
+  if (!tables_ok(m)) return HYCOL_ERROR_MODEL;
   if (hycol_model_f32_crc32(m) != m->info->crc32_f32) return HYCOL_ERROR_CHECKSUM;
   return HYCOL_OK;
 }
@@ -416,6 +429,7 @@ static int32_t joint_space_gradient(const hycol_model_f32* m, const hycol_data_f
 
 int32_t hycol_pair_jacobian_f32(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, float* row) {
   if (m == 0 || d == 0 || row == 0) return HYCOL_ERROR_ARGUMENT;
+  if (!tables_ok(m)) return HYCOL_ERROR_MODEL;
   if (pair >= (uint32_t)m->capsule_pair_count + m->joint_space_pair_count) return HYCOL_ERROR_ARGUMENT;
   sparse_row terms;
   jacobian_terms(m, d, pair, &terms);
@@ -442,10 +456,7 @@ static int32_t fail(hycol_data_f32* d, int32_t code) {
 int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const float* q, const float* v) {
   if (d == 0) return HYCOL_ERROR_ARGUMENT;
   if (m == 0 || q == 0) return fail(d, HYCOL_ERROR_ARGUMENT);
-  if (m->joint_count < 1u || m->joint_count > HYCOL_MAX_JOINTS || m->frame_count > HYCOL_MAX_FRAMES ||
-      m->capsule_count > HYCOL_MAX_CAPSULES || m->capsule_pair_count > HYCOL_MAX_CAPSULE_PAIRS ||
-      m->joint_space_pair_count > HYCOL_MAX_JOINT_SPACE_PAIRS)
-    return fail(d, HYCOL_ERROR_MODEL);
+  if (!tables_ok(m)) return fail(d, HYCOL_ERROR_MODEL);
   for (uint32_t j = 0; j < m->joint_count; ++j) {
     if (!(q[j] >= -HYCOL_MAX_ABS_Q && q[j] <= HYCOL_MAX_ABS_Q)) return fail(d, HYCOL_ERROR_INPUT);
     if (v != 0 && !(v[j] >= -HYCOL_MAX_ABS_V && v[j] <= HYCOL_MAX_ABS_V)) return fail(d, HYCOL_ERROR_INPUT);

@@ -254,9 +254,11 @@ uint32_t hycol_model_q_crc32(const hycol_model_q* m) {
   }
   crc = crc_gains(crc, &m->capsule_gains);
   crc = crc_gains(crc, &m->joint_space_gains);
-  if (m->torque_limit != 0) crc = crc_i32s(crc, m->torque_limit, m->joint_count);
-  for (uint32_t i = 0; m->joint_names != 0 && i < m->joint_count; ++i) crc = crc_string(crc, m->joint_names[i]);
-  const uint32_t pairs = (uint32_t)m->capsule_pair_count + m->joint_space_pair_count;
+  const uint32_t joints = m->joint_count <= HYCOL_MAX_JOINTS ? m->joint_count : HYCOL_MAX_JOINTS;
+  if (m->torque_limit != 0) crc = crc_i32s(crc, m->torque_limit, joints);
+  for (uint32_t i = 0; m->joint_names != 0 && i < joints; ++i) crc = crc_string(crc, m->joint_names[i]);
+  uint32_t pairs = (uint32_t)m->capsule_pair_count + m->joint_space_pair_count;
+  if (pairs > HYCOL_MAX_PAIRS) pairs = HYCOL_MAX_PAIRS;
   for (uint32_t i = 0; m->pair_names != 0 && i < pairs; ++i) crc = crc_string(crc, m->pair_names[i]);
   return crc;
 }
@@ -271,7 +273,9 @@ static int frame_depth_ok(const hycol_model_q* m, uint32_t frame) {
 }
 
 static int gains_ok(const hycol_gains_q* g) {
-  return g->d0 >= 0 && g->ke >= 0 && g->kv >= 0 && g->d0_frac <= MAX_TABLE_FRAC && g->ke_frac <= MAX_TABLE_FRAC &&
+  /* d0 of any sign (below zero only overlaps activate; the generator
+   * writes positive ones), gains not negative. */
+  return g->ke >= 0 && g->kv >= 0 && g->d0_frac <= MAX_TABLE_FRAC && g->ke_frac <= MAX_TABLE_FRAC &&
          g->kv_frac <= MAX_TABLE_FRAC;
 }
 
@@ -290,43 +294,52 @@ static int joint_space_pair_ok(const hycol_model_q* m, const hycol_joint_space_p
   return p->joint_count >= 1u && p->joint_count <= HYCOL_MLP_MAX_JOINTS && net->sizes[0] == 2u * p->joint_count;
 }
 
-int32_t hycol_model_q_check(const hycol_model_q* m) {
-  if (m == 0 || m->info == 0) return HYCOL_ERROR_ARGUMENT;
-  if (!counts_ok(m)) return HYCOL_ERROR_MODEL;
-  if (m->joint_names == 0 || m->pair_names == 0 || m->torque_limit == 0) return HYCOL_ERROR_MODEL;
+/* Every count, index, format and value the evaluation relies on: run by the
+ * check and again by every evaluation (cheap next to it), so that tables
+ * that were never checked, or changed after it, give HYCOL_ERROR_MODEL and
+ * never an out-of-bounds access. */
+static int tables_ok(const hycol_model_q* m) {
+  if (!counts_ok(m)) return 0;
+  if (m->joint_names == 0 || m->pair_names == 0 || m->torque_limit == 0) return 0;
   if ((m->frame_count > 0u && m->frames == 0) || (m->capsule_count > 0u && m->capsules == 0) ||
       (m->capsule_pair_count > 0u && m->capsule_pairs == 0) || (m->network_count > 0u && m->networks == 0) ||
       (m->joint_space_pair_count > 0u && m->joint_space_pairs == 0))
-    return HYCOL_ERROR_MODEL;
+    return 0;
   if (m->origin_frac > MAX_TABLE_FRAC || m->capsule_frac > MAX_TABLE_FRAC || m->offset_frac > MAX_TABLE_FRAC ||
       m->torque_limit_frac > MAX_TABLE_FRAC)
-    return HYCOL_ERROR_MODEL;
+    return 0;
   for (uint32_t i = 0; i < m->frame_count; ++i) {
     const hycol_frame_q* f = &m->frames[i];
-    if ((f->parent != HYCOL_ROOT_FRAME && f->parent >= i) || f->joint >= m->joint_count) return HYCOL_ERROR_MODEL;
-    if (!frame_depth_ok(m, i)) return HYCOL_ERROR_MODEL;
+    if ((f->parent != HYCOL_ROOT_FRAME && f->parent >= i) || f->joint >= m->joint_count) return 0;
+    if (!frame_depth_ok(m, i)) return 0;
   }
   for (uint32_t i = 0; i < m->capsule_count; ++i) {
     const hycol_capsule_q* c = &m->capsules[i];
-    if (c->frame != HYCOL_ROOT_FRAME && c->frame >= m->frame_count) return HYCOL_ERROR_MODEL;
-    if (c->radius < 0) return HYCOL_ERROR_MODEL;
+    if (c->frame != HYCOL_ROOT_FRAME && c->frame >= m->frame_count) return 0;
+    if (c->radius < 0) return 0;
   }
   for (uint32_t i = 0; i < m->capsule_pair_count; ++i)
     if (m->capsule_pairs[i].capsule_a >= m->capsule_count || m->capsule_pairs[i].capsule_b >= m->capsule_count)
-      return HYCOL_ERROR_MODEL;
+      return 0;
   for (uint32_t i = 0; i < m->network_count; ++i)
     if (m->networks[i].parameters == 0 || mlp_parameter_count(&m->networks[i]) == 0u ||
         !mlp_formats_ok(&m->networks[i]))
-      return HYCOL_ERROR_MODEL;
+      return 0;
   for (uint32_t i = 0; i < m->joint_space_pair_count; ++i) {
     const hycol_joint_space_pair_q* p = &m->joint_space_pairs[i];
-    if (!joint_space_pair_ok(m, p)) return HYCOL_ERROR_MODEL;
+    if (!joint_space_pair_ok(m, p)) return 0;
     for (uint32_t k = 0; k < p->joint_count; ++k)
-      if (p->joints[k] >= m->joint_count || (p->signs[k] != 1 && p->signs[k] != -1)) return HYCOL_ERROR_MODEL;
+      if (p->joints[k] >= m->joint_count || (p->signs[k] != 1 && p->signs[k] != -1)) return 0;
   }
-  if (!gains_ok(&m->capsule_gains) || !gains_ok(&m->joint_space_gains)) return HYCOL_ERROR_MODEL;
+  if (!gains_ok(&m->capsule_gains) || !gains_ok(&m->joint_space_gains)) return 0;
   for (uint32_t j = 0; j < m->joint_count; ++j)
-    if (m->torque_limit[j] <= 0) return HYCOL_ERROR_MODEL;
+    if (m->torque_limit[j] <= 0) return 0;
+  return 1;
+}
+
+int32_t hycol_model_q_check(const hycol_model_q* m) {
+  if (m == 0 || m->info == 0) return HYCOL_ERROR_ARGUMENT;
+  if (!tables_ok(m)) return HYCOL_ERROR_MODEL;
   if (hycol_model_q_crc32(m) != m->info->crc32_q) return HYCOL_ERROR_CHECKSUM;
   return HYCOL_OK;
 }
@@ -676,7 +689,7 @@ static void jacobian_row(const hycol_model_q* m, const hycol_data_q* d, uint32_t
 
 int32_t hycol_pair_jacobian_q(const hycol_model_q* m, const hycol_data_q* d, uint32_t pair, int32_t* row) {
   if (m == 0 || d == 0 || row == 0) return HYCOL_ERROR_ARGUMENT;
-  if (!counts_ok(m)) return HYCOL_ERROR_MODEL;
+  if (!tables_ok(m)) return HYCOL_ERROR_MODEL;
   if (pair >= (uint32_t)m->capsule_pair_count + m->joint_space_pair_count) return HYCOL_ERROR_ARGUMENT;
   jacobian_row(m, d, pair, row);
   return HYCOL_OK;
@@ -706,15 +719,12 @@ static int64_t pair_force(const hycol_gains_q* g, int64_t penetration_q27, int64
 int32_t hycol_evaluate_q(const hycol_model_q* m, hycol_data_q* d, const int32_t* q, const int32_t* v) {
   if (d == 0) return HYCOL_ERROR_ARGUMENT;
   if (m == 0 || q == 0) return fail(d, HYCOL_ERROR_ARGUMENT);
-  if (!counts_ok(m)) return fail(d, HYCOL_ERROR_MODEL);
+  /* The tables are checked before anything is written, so that an error
+   * leaves every distance as it was. */
+  if (!tables_ok(m)) return fail(d, HYCOL_ERROR_MODEL);
   /* Every int32 is a valid Q27 angle (±16 rad); velocities are bounded. */
   for (uint32_t j = 0; v != 0 && j < m->joint_count; ++j)
     if (v[j] > MAX_ABS_V_Q20 || v[j] < -MAX_ABS_V_Q20) return fail(d, HYCOL_ERROR_INPUT);
-  /* The networks are checked before anything is written, so that an error
-   * leaves every distance as it was. */
-  for (uint32_t i = 0; i < m->joint_space_pair_count; ++i)
-    if (m->joint_space_pairs == 0 || m->networks == 0 || !joint_space_pair_ok(m, &m->joint_space_pairs[i]))
-      return fail(d, HYCOL_ERROR_MODEL);
 
   forward_kinematics(m, d, q);
   place_capsules(m, d);

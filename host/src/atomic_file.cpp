@@ -13,7 +13,10 @@
 
 namespace hycol {
 
-void write_file_atomically(const std::string& path, const std::string& content) {
+namespace {
+
+// `content` in a flushed temporary file beside `path`; its name.
+std::string write_temporary(const std::string& path, const std::string& content) {
   const std::filesystem::path target(path);
   const std::string temp = (target.parent_path() / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
   std::string name = temp;
@@ -40,11 +43,32 @@ void write_file_atomically(const std::string& path, const std::string& content) 
     ::unlink(name.c_str());
     throw RuntimeFailure(path + ": close failed: " + std::strerror(errno));
   }
-  if (std::rename(name.c_str(), path.c_str()) != 0) {
+  return name;
+}
+
+void rename_over(const std::string& temporary, const std::string& path) {
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     const std::string message = path + ": rename failed: " + std::strerror(errno);
-    ::unlink(name.c_str());
+    ::unlink(temporary.c_str());
     throw RuntimeFailure(message);
   }
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  rename_over(write_temporary(path, content), path);
+}
+
+void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<std::string> temporaries;
+  try {
+    for (const auto& [path, content] : files) temporaries.push_back(write_temporary(path, content));
+  } catch (...) {
+    for (const std::string& t : temporaries) ::unlink(t.c_str());
+    throw;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) rename_over(temporaries[i], files[i].first);
 }
 
 }  // namespace hycol

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "hycol/error.hpp"
+#include "hycol/model.h"
 #include "hycol/safety_model.hpp"
 
 namespace hycol {
@@ -32,6 +33,10 @@ struct Table {
   std::string name, unit;
   std::vector<double> values;
   std::vector<std::string> where;  // "file: field" per value
+  // Rounding errors up to this are accepted whatever the table's range: a
+  // network's parameters only need to be as exact as its Q27 output
+  // resolution allows (a lone small output bias would otherwise fail).
+  double absolute_tolerance = 0;
   void add(double v, const std::string& w) {
     values.push_back(v);
     where.push_back(w);
@@ -65,7 +70,7 @@ std::vector<std::int32_t> quantise(const Table& t, std::vector<FixedFormat>* for
   for (std::size_t i = 0; i < t.values.size(); ++i) {
     const std::int32_t q = to_fixed(t.values[i], frac);
     const double error = std::abs(std::ldexp(static_cast<double>(q), -frac) - t.values[i]);
-    if (error > kMaxRelativeError * max_abs) {
+    if (error > kMaxRelativeError * max_abs && error > t.absolute_tolerance) {
       char why[160];
       std::snprintf(why, sizeof why, "Q%d rounds it with an error of %.3g, more than 1e-6 of its table's largest |value| %.9g",
                     frac, error, max_abs);
@@ -275,13 +280,13 @@ FixedTables fixed_tables(const SafetyModelDescription& d, std::vector<FixedForma
   int frac = 0;
   const std::string frame_where = d.urdf_path + ": joint ";
 
-  Table origins{"frames[].origin", "m", {}, {}};
+  Table origins{"frames[].origin", "m", {}, {}, 0.0};
   for (const SafetyFrame& f : d.frames)
     for (int k = 0; k < 3; ++k) origins.add(f.origin[k], frame_where + f.joint + " origin (in " + (f.parent < 0 ? std::string("the root body") : d.frames[static_cast<std::size_t>(f.parent)].link) + ")");
   const auto origin_q = quantise(origins, formats, frac, -1, kLengthFrac, "Q27 m working format (|v| < 16 m)");
   t.origin_frac = u8(frac);
 
-  Table unit{"frames[].a, b, c, axis", "1", {}, {}};
+  Table unit{"frames[].a, b, c, axis", "1", {}, {}, 0.0};
   for (const SafetyFrame& f : d.frames) {
     for (const auto* m : {&f.a, &f.b, &f.c})
       for (double v : rows(*m)) unit.add(v, frame_where + f.joint + " rotation");
@@ -296,7 +301,7 @@ FixedTables fixed_tables(const SafetyModelDescription& d, std::vector<FixedForma
     for (auto& v : f.axis) v = unit_q[u++];
   }
 
-  Table capsules{"capsules[].a, b, radius", "m", {}, {}};
+  Table capsules{"capsules[].a, b, radius", "m", {}, {}, 0.0};
   for (const SafetyCapsule& c : d.capsules) {
     const std::string w = d.pairs_path + ": capsules.links." + c.body;
     for (int k = 0; k < 3; ++k) capsules.add(c.capsule.a[k], w + ".a");
@@ -319,7 +324,8 @@ FixedTables fixed_tables(const SafetyModelDescription& d, std::vector<FixedForma
       for (int part = 0; part < 2; ++part) {
         const std::size_t count = part == 0 ? in * out : out;
         const std::string what = "layer " + std::to_string(l) + (part == 0 ? " weights" : " biases");
-        Table table{"networks[" + std::to_string(i) + "] (" + n.pair + ") " + what, "", {}, {}};
+        Table table{"networks[" + std::to_string(i) + "] (" + n.pair + ") " + what, "", {}, {}, 0.0};
+        table.absolute_tolerance = std::ldexp(1.0, -(HYCOL_Q_DISTANCE_FRAC + 2));  // a quarter of Q27's step
         for (std::size_t k = 0; k < count; ++k)
           table.add(n.parameters[static_cast<Eigen::Index>(offset + k)],
                     n.file + ": model_data.parameters[" + std::to_string(offset + k) + "] (" + what + ")");
@@ -331,7 +337,7 @@ FixedTables fixed_tables(const SafetyModelDescription& d, std::vector<FixedForma
     }
   }
 
-  Table offsets{"joint_space_pairs[].offset (" + d.offset_kind + ")", "rad", {}, {}};
+  Table offsets{"joint_space_pairs[].offset (" + d.offset_kind + ")", "rad", {}, {}, 0.0};
   for (const SafetyJointSpacePair& p : d.joint_space_pairs)
     offsets.add(p.offset, d.networks[static_cast<std::size_t>(p.network)].file + ": offset_" + d.offset_kind);
   const auto offset_q = quantise(offsets, formats, frac, -1, kDistanceFrac, "Q27 distances (|v| < 16)");
@@ -351,7 +357,7 @@ FixedTables fixed_tables(const SafetyModelDescription& d, std::vector<FixedForma
                   {"ke", g.ke, &o.ke, &o.ke_frac, std::string(key == "safety.capsule" ? "N/m" : "N m/rad")},
                   {"kv", g.kv, &o.kv, &o.kv_frac, std::string(key == "safety.capsule" ? "N s/m" : "N m s/rad")}};
     for (const auto& p : parts) {
-      Table table{key + "." + p.name, p.unit, {}, {}};
+      Table table{key + "." + p.name, p.unit, {}, {}, 0.0};
       table.add(p.value, w + "." + p.name);
       const bool is_d0 = std::string(p.name) == "d0";
       *p.out = quantise(table, formats, frac, -1, is_d0 ? kDistanceFrac : -1, "Q27 distances (|v| < 16)")[0];
@@ -362,7 +368,7 @@ FixedTables fixed_tables(const SafetyModelDescription& d, std::vector<FixedForma
   t.capsule_gains = gains(d.capsule_gains, "safety.capsule", "m");
   t.joint_space_gains = gains(d.joint_space_gains, "safety.joint_space", "rad");
 
-  Table torque{"torque_limit[]", "N m", {}, {}};
+  Table torque{"torque_limit[]", "N m", {}, {}, 0.0};
   for (std::size_t j = 0; j < d.torque_limit.size(); ++j)
     torque.add(d.torque_limit[j], (d.torque_limit_source[j] == "URDF effort limit" ? d.urdf_path + ": joint " + d.joint_names[j] + " effort"
                                                                                    : d.config_path + ": " + d.torque_limit_source[j]));

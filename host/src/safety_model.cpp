@@ -497,6 +497,8 @@ SafetyModelDescription describe_safety_model(const Robot& robot, const std::stri
   for (const auto* names : {&capsule_pair_names, &joint_space_names})
     for (const std::string& n : *names)
       if (n.size() > kMaxNameLength) throw InputError(d.pairs_path + ": pair name '" + n + "' is longer than 127 characters");
+  if (capsule_pair_names.empty() && joint_space_names.empty())
+    throw InputError(d.pairs_path + ": no pair of class capsule or joint_space: nothing for the firmware to check");
   if (capsule_pair_names.size() > HYCOL_MAX_CAPSULE_PAIRS)
     throw InputError(d.pairs_path + ": " + capacity_error("capsule pairs", capsule_pair_names.size(), "HYCOL_MAX_CAPSULE_PAIRS", HYCOL_MAX_CAPSULE_PAIRS));
   if (joint_space_names.size() > HYCOL_MAX_JOINT_SPACE_PAIRS)

@@ -21,18 +21,9 @@
 #include "hycol/model.h"
 #include "test_support.hpp"
 
-#if __has_include("hycol_model_hookquad.h")
-#include "hycol_model_hookquad.h"
-#define HYCOL_TEST_HOOKQUAD 1
-#endif
-#if __has_include("hycol_model_solo12.h")
-#include "hycol_model_solo12.h"
-#define HYCOL_TEST_SOLO12 1
-#endif
-#if __has_include("hycol/c_tables.hpp")
 #include "hycol/c_tables.hpp"
-#define HYCOL_TEST_C_TABLES 1
-#endif
+#include "hycol_model_hookquad.h"
+#include "hycol_model_solo12.h"
 
 namespace {
 
@@ -773,7 +764,6 @@ TEST_F(FwFixedHandModel, CheckRejectsInconsistentTables) {
   expect([&](ModelPair& m) { m.pair_names[0] = renamed.c_str(); }, HYCOL_ERROR_CHECKSUM, "pair name");
 }
 
-#ifdef HYCOL_TEST_C_TABLES
 // The CRC is the generator's: hycol::canonical_bytes of the same fixed tables.
 TEST_F(FwFixedHandModel, CrcIsTheGeneratorsCanonicalSerialisation) {
   const hycol_model_q& m = pair_.q;
@@ -837,7 +827,6 @@ TEST_F(FwFixedHandModel, CrcIsTheGeneratorsCanonicalSerialisation) {
   t.torque_limit.assign(m.torque_limit, m.torque_limit + m.joint_count);
   EXPECT_EQ(hycol_model_q_crc32(&m), hycol::tables_crc32(t));
 }
-#endif
 
 // ------------------------------------------------------------ generated models
 
@@ -849,11 +838,7 @@ TEST_F(FwFixedHandModel, CrcIsTheGeneratorsCanonicalSerialisation) {
   report(name, w);
 }
 
-#ifdef HYCOL_TEST_HOOKQUAD
 TEST(FwFixedGeneratedModels, HookquadFixedMatchesFloat) { compare_generated("hookquad", hycol_hookquad_f32, hycol_hookquad_q); }
-#endif
-#ifdef HYCOL_TEST_SOLO12
 TEST(FwFixedGeneratedModels, Solo12FixedMatchesFloat) { compare_generated("solo12", hycol_solo12_f32, hycol_solo12_q); }
-#endif
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <random>
@@ -112,7 +113,7 @@ Worst compare(Loaded& l, int count, std::uint64_t seed) {
       if (std::fabs(d - d0) < 1e-5 || (!smooth && d < d0)) comparable = false;
       const bool active = std::find(ref.active.begin(), ref.active.end(), i) != ref.active.end();
       if (!smooth || (!active && (s % 16) != 0)) continue;
-      hycol_pair_jacobian_f32(&m, data.get(), static_cast<uint32_t>(i), row.data());
+      EXPECT_EQ(hycol_pair_jacobian_f32(&m, data.get(), static_cast<uint32_t>(i), row.data()), HYCOL_OK);
       for (int j = 0; j < n; ++j)
         w.jacobian = std::max(w.jacobian, std::fabs(double(row[static_cast<std::size_t>(j)]) - ref.jacobian(i, j)));
     }
@@ -217,7 +218,7 @@ TEST(FwModelFloat, EveryPairActiveSaturatesAndJacobiansMatchFiniteDifferences) {
     const double h = 1e-6;
     for (int i = 0; i < pairs; ++i) {
       if (!smooth[static_cast<std::size_t>(i)]) continue;
-      hycol_pair_jacobian_f32(&m, data.get(), static_cast<uint32_t>(i), row.data());
+      ASSERT_EQ(hycol_pair_jacobian_f32(&m, data.get(), static_cast<uint32_t>(i), row.data()), HYCOL_OK);
       for (int j = 0; j < n; ++j) {
         Eigen::VectorXd qp = q, qm = q;
         qp[j] += h;
@@ -299,6 +300,49 @@ TEST(FwModelFloat, DamagedTablesFailTheirCheck) {
   m = good;
   m.capsule_pair_count = HYCOL_MAX_CAPSULE_PAIRS + 1;
   EXPECT_EQ(hycol_model_f32_check(&m), HYCOL_ERROR_MODEL);
+}
+
+// Tables that were never checked, or changed after the check: every
+// evaluation validates every index first, so a bad one is HYCOL_ERROR_MODEL
+// (counted, zero torque), never an out-of-bounds access (ASan build).
+TEST(FwModelFloat, EvaluationRefusesBadIndicesWithoutTheCheck) {
+  const hycol::fw::GeneratedModel* g = hycol::fw::find_generated_model("hookquad");
+  ASSERT_NE(g, nullptr);
+  const hycol_model_f32& good = *g->float_tables;
+  auto data = std::make_unique<hycol_data_f32>();
+  hycol_data_f32_init(data.get());
+  std::vector<float> q(good.joint_count, 0.2f), v(good.joint_count, 0.1f);
+  float row[HYCOL_MAX_JOINTS];
+  std::vector<hycol_frame_f32> frames(good.frames, good.frames + good.frame_count);
+  std::vector<hycol_capsule_f32> capsules(good.capsules, good.capsules + good.capsule_count);
+  std::vector<hycol_capsule_pair> pairs(good.capsule_pairs, good.capsule_pairs + good.capsule_pair_count);
+  std::vector<hycol_joint_space_pair_f32> js(good.joint_space_pairs, good.joint_space_pairs + good.joint_space_pair_count);
+  const std::vector<std::function<void(hycol_model_f32&)>> damage = {
+      [&](hycol_model_f32& m) { frames[3].joint = 200; m.frames = frames.data(); },
+      [&](hycol_model_f32& m) { frames[5].parent = 9; m.frames = frames.data(); },
+      [&](hycol_model_f32& m) { capsules[2].frame = 77; m.capsules = capsules.data(); },
+      [&](hycol_model_f32& m) { pairs[4].capsule_a = 250; m.capsule_pairs = pairs.data(); },
+      [&](hycol_model_f32& m) { js[1].joints[0] = 40; m.joint_space_pairs = js.data(); },
+      [&](hycol_model_f32& m) { js[0].joint_count = 200; m.joint_space_pairs = js.data(); },
+      [&](hycol_model_f32& m) { js[2].network = 9; m.joint_space_pairs = js.data(); },
+      [&](hycol_model_f32& m) { m.capsule_pair_count = 200; },
+      [&](hycol_model_f32& m) { m.joint_count = 0; },
+  };
+  std::uint32_t faults = 0;
+  for (std::size_t k = 0; k < damage.size(); ++k) {
+    frames.assign(good.frames, good.frames + good.frame_count);
+    capsules.assign(good.capsules, good.capsules + good.capsule_count);
+    pairs.assign(good.capsule_pairs, good.capsule_pairs + good.capsule_pair_count);
+    js.assign(good.joint_space_pairs, good.joint_space_pairs + good.joint_space_pair_count);
+    hycol_model_f32 m = good;
+    damage[k](m);
+    EXPECT_EQ(hycol_evaluate_f32(&m, data.get(), q.data(), v.data()), HYCOL_ERROR_MODEL) << "damage " << k;
+    ++faults;
+    EXPECT_EQ(data->active_count, 0u);
+    for (int j = 0; j < HYCOL_MAX_JOINTS; ++j) EXPECT_EQ(data->tau[j], 0.0f);
+    EXPECT_EQ(hycol_pair_jacobian_f32(&m, data.get(), 0u, row), HYCOL_ERROR_MODEL) << "damage " << k;
+  }
+  EXPECT_EQ(data->faults[-HYCOL_ERROR_MODEL], faults);
 }
 
 TEST(FwCrc32, MatchesTheStandardCheckValue) {

@@ -153,7 +153,6 @@ TEST(GeneratedC, FirmwareChecksTheFloatTables) {
   }
 }
 
-#if HYCOL_TEST_FW_Q
 TEST(GeneratedC, FirmwareChecksTheFixedPointTables) {
   for (const Generated& g : kModels) {
     SCOPED_TRACE(g.name);
@@ -172,6 +171,5 @@ TEST(GeneratedC, FirmwareChecksTheFixedPointTables) {
     EXPECT_EQ(hycol_model_q_check(&flipped), HYCOL_ERROR_CHECKSUM);
   }
 }
-#endif
 
 }  // namespace

@@ -38,15 +38,11 @@ foreach(header IN LISTS hycol_golden_headers)
   list(APPEND hycol_golden_models ${name})
 endforeach()
 
-# Does the firmware library have the fixed-point path yet?
-get_target_property(hycol_fw_sources hycol_fw_model SOURCES)
-set(HYCOL_GOLDEN_LIBRARY_HAS_Q 0)
-if(hycol_fw_sources MATCHES "model_q\\.c")
-  set(HYCOL_GOLDEN_LIBRARY_HAS_Q 1)
-endif()
+# The firmware library has both paths (firmware/CMakeLists.txt).
+set(HYCOL_GOLDEN_LIBRARY_HAS_Q 1)
 
 if(NOT hycol_golden_models)
-  message(STATUS "hycol: generated/ holds no model yet: no golden vectors (hycol-fw-golden, QEMU runners)")
+  message(FATAL_ERROR "hycol: generated/ holds no model: run hycol generate (docs/generate.md)")
 endif()
 
 # ------------------------------------------------------------------ host
@@ -98,11 +94,7 @@ if("f32" IN_LIST HYCOL_FW_PATHS)
   set(run_f32 1)
 endif()
 if("q" IN_LIST HYCOL_FW_PATHS)
-  if(HYCOL_GOLDEN_LIBRARY_HAS_Q)
-    set(run_q 1)
-  else()
-    message(WARNING "hycol: HYCOL_FW_PATHS has q but firmware/ has no model_q.c yet: fixed-point path not tested")
-  endif()
+  set(run_q 1)
 endif()
 
 # Elementary functions: cost per call (newlib vs hycol/fast_math_f32.h) and errors.

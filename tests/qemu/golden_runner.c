@@ -60,6 +60,14 @@ static uint32_t failures, reports;
     }                              \
   } while (0)
 
+/* The painted stack reached its limit (board_stack_used() is then
+ * 0xFFFFFFFF) or more than the board has: an overflow, a failure. */
+static void check_stack(uint32_t typical, uint32_t worst) {
+  if (typical > board_stack_size() || worst > board_stack_size())
+    FAIL("stack overflow: %lu / %lu B used of %lu", (unsigned long)typical, (unsigned long)worst,
+         (unsigned long)board_stack_size());
+}
+
 typedef struct {
   uint64_t sum;
   uint32_t n, min, max;
@@ -289,6 +297,7 @@ static void run_f32(void) {
          (unsigned)m->capsule_pair_count, (unsigned long)(stat_mean(&capsule) - stat_mean(&place)),
          (unsigned)m->joint_space_pair_count, (unsigned long)(stat_mean(&all_distances) - stat_mean(&capsule)),
          (unsigned long)(stat_mean(&worst) - stat_mean(&all_distances)));
+  check_stack(stack_typical, stack_worst);
   printf("   stack of one evaluation: %lu B typical, %lu B worst case (of %lu); sizeof(hycol_data_f32) %lu B\n",
          (unsigned long)stack_typical, (unsigned long)stack_worst, (unsigned long)board_stack_size(),
          (unsigned long)sizeof(hycol_data_f32));
@@ -458,6 +467,7 @@ static void run_q(void) {
     if (s > stack_worst) stack_worst = s;
   }
 
+  check_stack(stack_typical, stack_worst);
   printf("   instructions per hycol_evaluate_q (call excluded, resolution %u): typical mean %lu max %lu "
          "(min %lu, %.2f active pairs on average); worst case (all %u pairs active) mean %lu max %lu; "
          "hycol_model_q_check %lu\n",

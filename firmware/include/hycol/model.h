@@ -11,8 +11,10 @@
  * One evaluation, for joint positions q and velocities v (actuated order):
  *   1. FK of every frame (one per moving body the pairs need).
  *   2. Every capsule pair: distance d (m), witness points p_a, p_b (world).
- *   3. Every joint-space pair: d = d̂(s ⊙ q_R) - d_off (rad) and its gradient,
- *      d̂ the pair's network, s its mirror signs, q_R its input joints.
+ *   3. Every joint-space pair: d = d̂(s ⊙ q_R) - d_off (rad), d̂ the pair's
+ *      network, s its mirror signs, q_R its input joints; its gradient when
+ *      the pair is active (the float path computes inactive pairs' rows on
+ *      demand in hycol_pair_jacobian_f32).
  *   4. Safety torque: for every pair with d < d0 (its class's threshold),
  *      J = ∂d/∂q, ḋ = J v, f = -ke (d - d0) - kv ḋ, τ += Jᵀ f; then every τ_j is
  *      saturated to ±torque_limit[j]. The pairs that took part are listed in
@@ -26,9 +28,14 @@
  * d = |s_b - s_a| - (r_a + r_b), J = nᵀ (J_{p_b} - J_{p_a}).
  *
  * Every function checks its arguments and returns HYCOL_OK or a named
- * negative code. On any error the outputs are safe: distances are left as
- * they were, τ is zero, the active list is empty, and the error is counted in
- * data->faults. No heap, no recursion, every loop bounded by the limits below.
+ * negative code. Every evaluation validates every count and index of the
+ * tables (not their CRC) before using them. On any error of an evaluation the
+ * outputs are safe: τ is zero, the active list is empty and the error is
+ * counted in data->faults; the distances and witness points are not valid
+ * (the fixed path leaves them as they were, the float path may have updated
+ * some). hycol_pair_jacobian_* take the data read-only: their errors are
+ * returned, not counted, and the row is then not written. No heap, no
+ * recursion, every loop bounded by the limits below.
  */
 #ifndef HYCOL_MODEL_H
 #define HYCOL_MODEL_H
@@ -205,7 +212,7 @@ int32_t hycol_pair_jacobian_f32(const hycol_model_f32* model, const hycol_data_f
 /* ---------------------------------------------------------- fixed point
  *
  * Working formats (value = integer / 2^frac):
- *   joint positions  Q27 rad  (HYCOL_Q_ANGLE_FRAC)   range ±16 rad, checked to ±HYCOL_MAX_ABS_Q
+ *   joint positions  Q27 rad  (HYCOL_Q_ANGLE_FRAC)   range ±16 rad, every int32 valid (2π-periodic)
  *   velocities       Q20 rad/s (HYCOL_Q_VELOCITY_FRAC) range ±2048 rad/s
  *   lengths          Q27 m    (HYCOL_Q_LENGTH_FRAC)  range ±16 m
  *   rotations, axes  Q30      (HYCOL_Q_UNIT_FRAC)    range ±2

@@ -1,8 +1,9 @@
 // hycol generate ROBOT -o DIR [--models DIR]
 // Writes the robot's hybrid collision model as C sources for the firmware
 // (docs/generate.md): DIR/hycol_model_<name>.h, <name>_info.c, <name>_f32.c,
-// <name>_q.c. Every check runs before the first byte is written; each file is
-// then written atomically, so an error leaves DIR as it was.
+// <name>_q.c. Every check runs before the first byte is written; the four
+// files are then written beside their targets and only renamed over them
+// once all are complete, so an error leaves DIR as it was.
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -118,7 +119,9 @@ Command register_generate(CLI::App& app) {
     std::filesystem::create_directories(args->dir, ec);
     if (ec || !std::filesystem::is_directory(args->dir))
       throw RuntimeFailure(args->dir + ": cannot create the output folder" + (ec ? ": " + ec.message() : ""));
-    for (const auto& [name, content] : sources.files) write_file_atomically(args->dir + "/" + name, content);
+    std::vector<std::pair<std::string, std::string>> files;
+    for (const auto& [name, content] : sources.files) files.emplace_back(args->dir + "/" + name, content);
+    write_files_atomically(files);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("%s: %zu joints, %zu frames, %zu capsules, %zu capsule pairs, %zu joint-space pairs on %zu network(s)\n",
                 d.name.c_str(), d.joint_names.size(), d.frames.size(), d.capsules.size(), d.capsule_pairs.size(),
