@@ -95,9 +95,9 @@ static int frame_depth_ok(const hycol_model_f32* m, uint32_t frame) {
 }
 
 /* Every count, index and value the evaluation relies on: run by the check
- * and again by every evaluation (cheap next to it), so that tables that were
- * never checked, or changed after it, give HYCOL_ERROR_MODEL and never an
- * out-of-bounds access. */
+ * and by the first evaluation with a model (data->validated), so that tables
+ * that were never checked give HYCOL_ERROR_MODEL and never an out-of-bounds
+ * access. */
 static int tables_ok(const hycol_model_f32* m) {
   if (m->joint_count < 1u || m->joint_count > HYCOL_MAX_JOINTS || m->frame_count > HYCOL_MAX_FRAMES ||
       m->capsule_count > HYCOL_MAX_CAPSULES || m->capsule_pair_count > HYCOL_MAX_CAPSULE_PAIRS ||
@@ -429,7 +429,7 @@ static int32_t joint_space_gradient(const hycol_model_f32* m, const hycol_data_f
 
 int32_t hycol_pair_jacobian_f32(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, float* row) {
   if (m == 0 || d == 0 || row == 0) return HYCOL_ERROR_ARGUMENT;
-  if (!tables_ok(m)) return HYCOL_ERROR_MODEL;
+  if (d->validated != m && !tables_ok(m)) return HYCOL_ERROR_MODEL;
   if (pair >= (uint32_t)m->capsule_pair_count + m->joint_space_pair_count) return HYCOL_ERROR_ARGUMENT;
   sparse_row terms;
   jacobian_terms(m, d, pair, &terms);
@@ -456,7 +456,10 @@ static int32_t fail(hycol_data_f32* d, int32_t code) {
 int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const float* q, const float* v) {
   if (d == 0) return HYCOL_ERROR_ARGUMENT;
   if (m == 0 || q == 0) return fail(d, HYCOL_ERROR_ARGUMENT);
-  if (!tables_ok(m)) return fail(d, HYCOL_ERROR_MODEL);
+  if (d->validated != m) {
+    if (!tables_ok(m)) return fail(d, HYCOL_ERROR_MODEL);
+    d->validated = m;
+  }
   for (uint32_t j = 0; j < m->joint_count; ++j) {
     if (!(q[j] >= -HYCOL_MAX_ABS_Q && q[j] <= HYCOL_MAX_ABS_Q)) return fail(d, HYCOL_ERROR_INPUT);
     if (v != 0 && !(v[j] >= -HYCOL_MAX_ABS_V && v[j] <= HYCOL_MAX_ABS_V)) return fail(d, HYCOL_ERROR_INPUT);

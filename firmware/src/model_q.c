@@ -295,9 +295,9 @@ static int joint_space_pair_ok(const hycol_model_q* m, const hycol_joint_space_p
 }
 
 /* Every count, index, format and value the evaluation relies on: run by the
- * check and again by every evaluation (cheap next to it), so that tables
- * that were never checked, or changed after it, give HYCOL_ERROR_MODEL and
- * never an out-of-bounds access. */
+ * check and by the first evaluation with a model (data->validated), so that
+ * tables that were never checked give HYCOL_ERROR_MODEL and never an
+ * out-of-bounds access. */
 static int tables_ok(const hycol_model_q* m) {
   if (!counts_ok(m)) return 0;
   if (m->joint_names == 0 || m->pair_names == 0 || m->torque_limit == 0) return 0;
@@ -689,7 +689,7 @@ static void jacobian_row(const hycol_model_q* m, const hycol_data_q* d, uint32_t
 
 int32_t hycol_pair_jacobian_q(const hycol_model_q* m, const hycol_data_q* d, uint32_t pair, int32_t* row) {
   if (m == 0 || d == 0 || row == 0) return HYCOL_ERROR_ARGUMENT;
-  if (!tables_ok(m)) return HYCOL_ERROR_MODEL;
+  if (d->validated != m && !tables_ok(m)) return HYCOL_ERROR_MODEL;
   if (pair >= (uint32_t)m->capsule_pair_count + m->joint_space_pair_count) return HYCOL_ERROR_ARGUMENT;
   jacobian_row(m, d, pair, row);
   return HYCOL_OK;
@@ -721,7 +721,10 @@ int32_t hycol_evaluate_q(const hycol_model_q* m, hycol_data_q* d, const int32_t*
   if (m == 0 || q == 0) return fail(d, HYCOL_ERROR_ARGUMENT);
   /* The tables are checked before anything is written, so that an error
    * leaves every distance as it was. */
-  if (!tables_ok(m)) return fail(d, HYCOL_ERROR_MODEL);
+  if (d->validated != m) {
+    if (!tables_ok(m)) return fail(d, HYCOL_ERROR_MODEL);
+    d->validated = m;
+  }
   /* Every int32 is a valid Q27 angle (±16 rad); velocities are bounded. */
   for (uint32_t j = 0; v != 0 && j < m->joint_count; ++j)
     if (v[j] > MAX_ABS_V_Q20 || v[j] < -MAX_ABS_V_Q20) return fail(d, HYCOL_ERROR_INPUT);

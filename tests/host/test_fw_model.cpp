@@ -302,9 +302,9 @@ TEST(FwModelFloat, DamagedTablesFailTheirCheck) {
   EXPECT_EQ(hycol_model_f32_check(&m), HYCOL_ERROR_MODEL);
 }
 
-// Tables that were never checked, or changed after the check: every
-// evaluation validates every index first, so a bad one is HYCOL_ERROR_MODEL
-// (counted, zero torque), never an out-of-bounds access (ASan build).
+// Tables that were never checked: the first evaluation with them validates
+// every index, so a bad one is HYCOL_ERROR_MODEL (counted, zero torque),
+// never an out-of-bounds access (ASan build).
 TEST(FwModelFloat, EvaluationRefusesBadIndicesWithoutTheCheck) {
   const hycol::fw::GeneratedModel* g = hycol::fw::find_generated_model("hookquad");
   ASSERT_NE(g, nullptr);
@@ -328,6 +328,9 @@ TEST(FwModelFloat, EvaluationRefusesBadIndicesWithoutTheCheck) {
       [&](hycol_model_f32& m) { m.capsule_pair_count = 200; },
       [&](hycol_model_f32& m) { m.joint_count = 0; },
   };
+  // Validated once, then remembered: the damaged copies below are other tables.
+  ASSERT_EQ(hycol_evaluate_f32(&good, data.get(), q.data(), v.data()), HYCOL_OK);
+  EXPECT_EQ(data->validated, &good);
   std::uint32_t faults = 0;
   for (std::size_t k = 0; k < damage.size(); ++k) {
     frames.assign(good.frames, good.frames + good.frame_count);
@@ -343,6 +346,7 @@ TEST(FwModelFloat, EvaluationRefusesBadIndicesWithoutTheCheck) {
     EXPECT_EQ(hycol_pair_jacobian_f32(&m, data.get(), 0u, row), HYCOL_ERROR_MODEL) << "damage " << k;
   }
   EXPECT_EQ(data->faults[-HYCOL_ERROR_MODEL], faults);
+  EXPECT_EQ(data->validated, &good) << "a refused table set must not become the validated one";
 }
 
 TEST(FwCrc32, MatchesTheStandardCheckValue) {

@@ -28,8 +28,12 @@
  * d = |s_b - s_a| - (r_a + r_b), J = nᵀ (J_{p_b} - J_{p_a}).
  *
  * Every function checks its arguments and returns HYCOL_OK or a named
- * negative code. Every evaluation validates every count and index of the
- * tables (not their CRC) before using them. On any error of an evaluation the
+ * negative code. The first evaluation with a model (and the first after the
+ * data is used with another one) validates every count and index of its
+ * tables (not their CRC) and remembers them in data->validated; the tables
+ * are const and must not change afterwards. So the 10 kHz path pays one
+ * pointer comparison, and unchecked tables still give HYCOL_ERROR_MODEL
+ * rather than an out-of-bounds access. On any error of an evaluation the
  * outputs are safe: τ is zero, the active list is empty and the error is
  * counted in data->faults; the distances and witness points are not valid
  * (the fixed path leaves them as they were, the float path may have updated
@@ -161,6 +165,7 @@ typedef struct {
   uint8_t active_count;
   uint32_t saturated;                       /* bit j: tau[j] was saturated */
   uint32_t faults[HYCOL_FAULT_KINDS];       /* errors counted by kind (-code) */
+  const hycol_model_f32* validated;         /* the tables last validated with this data (see below) */
   /* scratch: frame placements, capsules in the world */
   float frame_r[HYCOL_MAX_FRAMES][9];
   float frame_p[HYCOL_MAX_FRAMES][3];
@@ -292,6 +297,7 @@ typedef struct {
   uint8_t active_count;
   uint32_t saturated;
   uint32_t faults[HYCOL_FAULT_KINDS];
+  const hycol_model_q* validated;
   int32_t frame_r[HYCOL_MAX_FRAMES][9];               /* Q30 */
   int32_t frame_p[HYCOL_MAX_FRAMES][3];               /* Q27 m */
   int32_t frame_axis[HYCOL_MAX_FRAMES][3];            /* Q30 */
