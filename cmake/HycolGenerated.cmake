@@ -30,3 +30,25 @@ function(hycol_generated_model name dir)
   # The firmware's flags (firmware/CMakeLists.txt).
   target_compile_options(hycol_model_${name} PRIVATE -pedantic -Wall -Wextra -Wconversion -Wdouble-promotion -Werror)
 endfunction()
+
+# hycol_generated_models(OUT): the names of every model in generated/ (each
+# folder with a hycol_model_<name>.h), each with its library
+# hycol_model_<name> (made once per build, whichever part asks first). No
+# model at all is a configure error.
+function(hycol_generated_models out)
+  file(GLOB headers CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/generated/*/hycol_model_*.h")
+  set(names "")
+  foreach(header IN LISTS headers)
+    get_filename_component(dir "${header}" DIRECTORY)
+    get_filename_component(file "${header}" NAME_WE)
+    string(REGEX REPLACE "^hycol_model_" "" name "${file}")
+    if(NOT TARGET hycol_model_${name})
+      hycol_generated_model(${name} "${dir}")
+    endif()
+    list(APPEND names ${name})
+  endforeach()
+  if(NOT names)
+    message(FATAL_ERROR "generated/ holds no model (hycol_model_<name>.h): run hycol generate (docs/generate.md)")
+  endif()
+  set(${out} ${names} PARENT_SCOPE)
+endfunction()

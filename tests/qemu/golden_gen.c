@@ -35,11 +35,7 @@
 #define GOLDEN_MAX_TRIES 100000u
 #define GOLDEN_MAX_COUNT 1024u
 
-#if HYCOL_GOLDEN_HAVE_Q
 #define GOLDEN_Q_ARG(x) x
-#else
-#define GOLDEN_Q_ARG(x) ((const void*)0)
-#endif
 
 typedef struct {
   const char* name;
@@ -117,7 +113,6 @@ static int evaluate(const model_entry* m, golden_data* g, uint32_t i, int want) 
   memcpy(&g->tau[i * J], d.tau, J * sizeof(float));
   g->active_count[i] = d.active_count;
   mask_of(d.active, d.active_count, &g->mask[i * HYCOL_GOLDEN_MASK_WORDS]);
-#if HYCOL_GOLDEN_HAVE_Q
   if (m->q != 0) {
     static hycol_data_q dq;
     hycol_data_q_init(&dq);
@@ -131,7 +126,6 @@ static int evaluate(const model_entry* m, golden_data* g, uint32_t i, int want) 
     g->active_count_q[i] = dq.active_count;
     mask_of(dq.active, dq.active_count, &g->mask_q[i * HYCOL_GOLDEN_MASK_WORDS]);
   }
-#endif
   return 1;
 }
 
@@ -223,12 +217,10 @@ static int make_set(const model_entry* m, uint32_t count, uint32_t seed, const c
     fprintf(stderr, "hycol-fw-golden: %s: hycol_model_f32_check returned %d\n", m->name, (int)rc);
     return -1;
   }
-#if HYCOL_GOLDEN_HAVE_Q
   if (m->q != 0 && (rc = hycol_model_q_check((const hycol_model_q*)m->q)) != HYCOL_OK) {
     fprintf(stderr, "hycol-fw-golden: %s: hycol_model_q_check returned %d\n", m->name, (int)rc);
     return -1;
   }
-#endif
   golden_data g;
   memset(&g, 0, sizeof g);
   g.count = count;

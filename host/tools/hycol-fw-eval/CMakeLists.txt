@@ -1,25 +1,16 @@
 # hycol-fw-eval: the firmware model library (firmware/, C) with the generated
 # tables (generated/<name>/), run on the host over CSV. Every folder of
 # generated/ with a hycol_model_<name>.h is linked in and picked by --model.
-file(GLOB hycol_generated_headers CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/generated/*/hycol_model_*.h")
+hycol_generated_models(hycol_fw_model_names)
 set(HYCOL_FW_MODEL_INCLUDES "")
 set(HYCOL_FW_MODEL_ENTRIES "")
 set(HYCOL_FW_MODEL_TARGETS "")
-foreach(header IN LISTS hycol_generated_headers)
-  get_filename_component(dir "${header}" DIRECTORY)
-  get_filename_component(file "${header}" NAME_WE)
-  string(REGEX REPLACE "^hycol_model_" "" name "${file}")
-  if(NOT TARGET hycol_model_${name})
-    hycol_generated_model(${name} "${dir}")
-  endif()
-  string(APPEND HYCOL_FW_MODEL_INCLUDES "#include \"${header}\"\n")
+foreach(name IN LISTS hycol_fw_model_names)
+  string(APPEND HYCOL_FW_MODEL_INCLUDES "#include \"hycol_model_${name}.h\"\n")
   string(APPEND HYCOL_FW_MODEL_ENTRIES
     "    {\"${name}\", &hycol_${name}_info, &hycol_${name}_f32, &hycol_${name}_q},\n")
   list(APPEND HYCOL_FW_MODEL_TARGETS hycol_model_${name})
 endforeach()
-if(NOT HYCOL_FW_MODEL_TARGETS)
-  message(FATAL_ERROR "generated/ holds no model (hycol_model_<name>.h): run hycol generate")
-endif()
 configure_file(fw_models.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/fw_models.cpp" @ONLY)
 
 add_library(hycol_fw_models STATIC "${CMAKE_CURRENT_BINARY_DIR}/fw_models.cpp")
