@@ -5,19 +5,11 @@
 #include "hycol/fast_math_f32.h"
 
 static int shape_ok(const hycol_mlp_f32* net) {
-  if (net->layer_count < 2u || net->layer_count > HYCOL_MLP_MAX_LAYERS) return 0;
-  for (uint8_t l = 0; l < net->layer_count; ++l)
-    if (net->sizes[l] < 1u || net->sizes[l] > HYCOL_MLP_MAX_WIDTH) return 0;
-  if (net->sizes[0] % 2u != 0u || net->sizes[0] / 2u > HYCOL_MLP_MAX_JOINTS) return 0;
-  return net->sizes[net->layer_count - 1u] == 1u;
+  return hycol_mlp_shape_ok(net->layer_count, net->sizes);
 }
 
 uint32_t hycol_mlp_parameter_count(const hycol_mlp_f32* net) {
-  if (net == 0 || !shape_ok(net)) return 0u;
-  uint32_t count = 0u;
-  for (uint8_t l = 0; l + 1u < net->layer_count; ++l)
-    count += (uint32_t)net->sizes[l] * net->sizes[l + 1u] + net->sizes[l + 1u];
-  return count;
+  return net == 0 ? 0u : hycol_mlp_shape_parameter_count(net->layer_count, net->sizes);
 }
 
 int32_t hycol_mlp_f32_forward(const hycol_mlp_f32* net, const float* q, hycol_mlp_f32_scratch* scratch,

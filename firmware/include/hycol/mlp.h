@@ -42,6 +42,28 @@ typedef struct {
 /* Parameters a shape needs, or 0 when the shape is invalid. */
 uint32_t hycol_mlp_parameter_count(const hycol_mlp_f32* net);
 
+/* The shape rules of any network, the fixed-point tables' too: layer sizes
+ * within the limits, input 2 n, output 1. Inline, so that the fixed path
+ * (Cortex-M3) shares the rule without linking mlp_f32.c and libm, and the
+ * 10 kHz path pays no call. */
+static inline int hycol_mlp_shape_ok(uint8_t layer_count, const uint16_t* sizes) {
+  if (sizes == 0 || layer_count < 2u || layer_count > HYCOL_MLP_MAX_LAYERS) return 0;
+  for (uint32_t l = 0; l < layer_count; ++l)
+    if (sizes[l] < 1u || sizes[l] > HYCOL_MLP_MAX_WIDTH) return 0;
+  return sizes[0] % 2u == 0u && sizes[0] / 2u <= HYCOL_MLP_MAX_JOINTS && sizes[layer_count - 1u] == 1u;
+}
+
+/* Parameters of a valid shape, or 0. */
+static inline uint32_t hycol_mlp_shape_parameter_count(uint8_t layer_count, const uint16_t* sizes) {
+  if (!hycol_mlp_shape_ok(layer_count, sizes)) return 0u;
+  uint32_t count = 0u;
+  for (uint32_t l = 0; l + 1u < layer_count; ++l) {
+    const uint32_t in = sizes[l], out = sizes[l + 1u];
+    count += in * out + out;
+  }
+  return count;
+}
+
 /* The activations of one evaluation, kept for the gradient. */
 typedef struct {
   float activation[HYCOL_MLP_MAX_LAYERS][HYCOL_MLP_MAX_WIDTH];
