@@ -13,7 +13,6 @@ find_package(Qhull REQUIRED)                         # libqhull-dev (convex hull
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)      # liburdfdom-dev
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)      # libtinyxml-dev (URDF/SRDF XML)
 find_package(nanoflann REQUIRED)                     # libnanoflann-dev (exact d_S: k-d tree)
-find_package(Ceres 2.0 REQUIRED)                     # libceres-dev (MLP training: Levenberg-Marquardt)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)          # libfftw3-dev (Fourier baseline)
 find_package(PNG REQUIRED)                           # libpng-dev (d_S pictures)
 # libsvm-dev ships neither a CMake config nor a .pc file.

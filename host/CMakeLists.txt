@@ -1,5 +1,6 @@
 # Host toolchain: the robot-model library and the hycol CLI.
 add_library(hycol_host
+  src/det_math.cpp
   src/geometry.cpp
   src/model.cpp
   src/kinematics.cpp
@@ -22,6 +23,7 @@ add_library(hycol_host
   src/distance_dataset.cpp
   src/npy.cpp
   src/mlp.cpp
+  src/levenberg_marquardt.cpp
   src/mlp_training.cpp
   src/conservative_offset.cpp
   src/fourier_model.cpp
@@ -39,8 +41,11 @@ find_package(ZLIB REQUIRED)
 target_link_libraries(hycol_host
   PUBLIC Eigen3::Eigen fcl Threads::Threads nlohmann_json::nlohmann_json hycol_sanitizers
   PRIVATE hycol_warnings NLopt::nlopt Qhull::qhull_r assimp::assimp yaml-cpp PkgConfig::URDFDOM PkgConfig::TINYXML
-    nanoflann::nanoflann Ceres::ceres PkgConfig::FFTW3 hycol_libsvm PNG::PNG ZLIB::ZLIB)
+    nanoflann::nanoflann PkgConfig::FFTW3 hycol_libsvm PNG::PNG ZLIB::ZLIB)
 target_compile_definitions(hycol_host PUBLIC HYCOL_VERSION="${PROJECT_VERSION}")
+# Same bits on every machine (hycol/det_math.hpp): no fused multiply-add
+# contraction, whatever the compiler's default for the target.
+target_compile_options(hycol_host PRIVATE -ffp-contract=off -fno-fast-math)
 
 add_executable(hycol
   tools/hycol/main.cpp

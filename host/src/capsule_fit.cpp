@@ -44,6 +44,7 @@
 // radius > 0 replaced by kSphereSamples points of a spherical Fibonacci
 // lattice on its surface (a sampled inner approximation: 0.56% low for a lone
 // sphere; exact for meshes and boxes).
+#include "hycol/det_math.hpp"
 #include "hycol/capsule_fit.hpp"
 
 #include <libqhull_r/libqhull_r.h>
@@ -160,7 +161,7 @@ double hull_volume_of(const std::vector<BodyPoint>& reduced) {
       const double z = 1.0 - (2.0 * i + 1.0) / n;
       const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
       const double phi = golden * i;
-      samples.push_back(q.p + q.radius * Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), z));
+      samples.push_back(q.p + q.radius * Eigen::Vector3d(rho * det::cos(phi), rho * det::sin(phi), z));
     }
   }
   double volume = 0;
@@ -383,11 +384,11 @@ std::vector<BodyPoint> body_points(const Model& model, const Body& body) {
       // within the sagitta R (1 - cos(pi/K)) of the chord [s1, s2], so balls of
       // that radius on the samples have a convex hull containing the arc; the
       // capsule, convex, then contains both rims and hence the cylinder.
-      const double gap = cylinder->radius * (1.0 - std::cos(M_PI / kRimSamples));
+      const double gap = cylinder->radius * (1.0 - det::cos(M_PI / kRimSamples));
       for (double z : {-0.5 * cylinder->length, 0.5 * cylinder->length})
         for (int k = 0; k < kRimSamples; ++k) {
           const double t = 2.0 * M_PI * k / kRimSamples;
-          const Eigen::Vector3d p(cylinder->radius * std::cos(t), cylinder->radius * std::sin(t), z);
+          const Eigen::Vector3d p(cylinder->radius * det::cos(t), cylinder->radius * det::sin(t), z);
           out.push_back({placement * p, gap});
         }
     }

@@ -14,14 +14,22 @@ namespace hycol {
 
 namespace {
 
-// Fixed row partition over threads, results combined in partition order.
+// Rows in fixed blocks, whichever thread takes a block, combined in block
+// order: the same result (sums included) for any thread count.
 template <class T, class F, class Combine>
 T reduce_rows(unsigned threads, Eigen::Index rows, T init, const F& f, const Combine& combine) {
-  const unsigned t = thread_count(threads, static_cast<std::uint64_t>(rows / 8192 + 1));
-  std::vector<T> part(t, init);
+  constexpr Eigen::Index kBlock = 8192;
+  const Eigen::Index blocks = std::max<Eigen::Index>(1, (rows + kBlock - 1) / kBlock);
+  std::vector<T> part(static_cast<std::size_t>(blocks), init);
+  const unsigned t = thread_count(threads, static_cast<std::uint64_t>(blocks));
+  std::atomic<Eigen::Index> next{0};
+  auto work = [&] {
+    for (Eigen::Index b; (b = next++) < blocks;)
+      part[static_cast<std::size_t>(b)] = f(b * kBlock, std::min(rows, (b + 1) * kBlock));
+  };
   std::vector<std::thread> pool;
-  for (unsigned i = 0; i < t; ++i)
-    pool.emplace_back([&, i] { part[i] = f(rows * i / t, rows * (i + 1) / t); });
+  for (unsigned i = 1; i < t; ++i) pool.emplace_back(work);
+  work();
   for (std::thread& th : pool) th.join();
   T r = init;
   for (const T& p : part) r = combine(r, p);

@@ -1,3 +1,4 @@
+#include "hycol/det_math.hpp"
 #include "hycol/distance_dataset.hpp"
 
 #include <algorithm>
@@ -31,7 +32,7 @@ double wrap(double x, double lower, double width) {
 // standard library.
 double normal(std::mt19937_64& rng) {
   const double u1 = 1.0 - uniform01(rng), u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  return std::sqrt(-2.0 * det::log(u1)) * det::cos(2.0 * M_PI * u2);
 }
 
 Eigen::MatrixXd draw_queries(const JointSpaceProblem& p, const Eigen::MatrixXd& surface, std::size_t count,

@@ -1,3 +1,4 @@
+#include "hycol/det_math.hpp"
 #include "hycol/fourier_model.hpp"
 
 #include <fftw3.h>
@@ -162,7 +163,8 @@ double FourierModel::evaluate(const double* q, double* gradient) const {
   for (const FourierTerm& term : terms_) {
     double phase = 0;
     for (std::size_t i = 0; i < static_cast<std::size_t>(joints); ++i) phase += term.frequency[i] * angle[i];
-    const double cosine = std::cos(phase), sine = std::sin(phase);
+    double cosine = 0, sine = 0;
+    det::sincos(phase, &sine, &cosine);
     value += term.cos_amplitude * cosine + term.sin_amplitude * sine;
     if (gradient != nullptr) {
       const double slope = term.sin_amplitude * cosine - term.cos_amplitude * sine;

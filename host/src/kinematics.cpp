@@ -3,6 +3,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "hycol/det_math.hpp"
+
 namespace hycol {
 
 Data::Data(const Model& model)
@@ -15,7 +17,8 @@ namespace {
 // Rotation by angle q about a unit axis; the axis-aligned cases (nearly every
 // robot joint) skip the general Rodrigues formula.
 Eigen::Matrix3d axis_rotation(const Eigen::Vector3d& axis, double q) {
-  const double c = std::cos(q), s = std::sin(q);
+  double s = 0, c = 0;
+  det::sincos(q, &s, &c);
   Eigen::Matrix3d r;
   if (axis.x() == 1.0) {
     r << 1, 0, 0, 0, c, -s, 0, s, c;

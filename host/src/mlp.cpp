@@ -1,3 +1,4 @@
+#include "hycol/det_math.hpp"
 #include "hycol/mlp.hpp"
 
 #include <Eigen/SVD>
@@ -13,7 +14,7 @@ namespace {
 
 // Range of cos (phase 0) or sin (phase π/2) over [lo, hi].
 void trig_interval(double lo, double hi, double phase, double* out_lo, double* out_hi) {
-  const double a = std::cos(lo - phase), b = std::cos(hi - phase);
+  const double a = det::cos(lo - phase), b = det::cos(hi - phase);
   double mn = std::min(a, b), mx = std::max(a, b);
   // cos(t - phase) peaks at t = phase + 2kπ and dips at phase + (2k+1)π.
   const double first_peak = std::ceil((lo - phase) / (2 * M_PI)) * 2 * M_PI + phase;
@@ -25,7 +26,7 @@ void trig_interval(double lo, double hi, double phase, double* out_lo, double* o
 }
 
 double tanh_slope(double z) {
-  const double t = std::tanh(z);
+  const double t = det::tanh(z);
   return 1 - t * t;
 }
 }  // namespace
@@ -95,8 +96,7 @@ void Mlp::forward(const double* q, Activations& act) const {
   const int n = dimension();
   const std::size_t L = layers_.size() - 1;
   for (int i = 0; i < n; ++i) {
-    act[0][i] = std::cos(q[i]);
-    act[0][n + i] = std::sin(q[i]);
+    det::sincos(q[i], &act[0][n + i], &act[0][i]);
   }
   const double* p = parameters_.data();
   for (std::size_t l = 0; l < L; ++l) {
@@ -106,7 +106,7 @@ void Mlp::forward(const double* q, Activations& act) const {
     for (int o = 0; o < out; ++o) {
       double z = b[o];
       for (int i = 0; i < in; ++i) z += W[o * in + i] * act[l][i];
-      act[l + 1][o] = l + 1 < L ? std::tanh(z) : z;
+      act[l + 1][o] = l + 1 < L ? det::tanh(z) : z;
     }
   }
 }
@@ -187,8 +187,8 @@ double Mlp::lipschitz_bound(const double* center, double h) const {
         zl += w > 0 ? w * lo[l][i] : w * hi[l][i];
         zh += w > 0 ? w * hi[l][i] : w * lo[l][i];
       }
-      lo[l + 1][o] = std::tanh(zl);
-      hi[l + 1][o] = std::tanh(zh);
+      lo[l + 1][o] = det::tanh(zl);
+      hi[l + 1][o] = det::tanh(zh);
       // tanh' falls with |z|: largest where z is nearest 0, smallest at the far end.
       shi[l + 1][o] = (zl <= 0 && zh >= 0) ? 1.0 : std::max(tanh_slope(zl), tanh_slope(zh));
       slo[l + 1][o] = std::min(tanh_slope(zl), tanh_slope(zh));

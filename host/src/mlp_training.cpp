@@ -1,14 +1,14 @@
 #include "hycol/mlp_training.hpp"
 
-#include <ceres/ceres.h>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <thread>
+#include <vector>
 
 #include "hycol/error.hpp"
+#include "hycol/levenberg_marquardt.hpp"
 #include "hycol/parallel.hpp"
 
 namespace hycol {
@@ -31,31 +31,33 @@ void parallel_rows(unsigned threads, Eigen::Index rows, const F& f) {
   for (std::thread& th : pool) th.join();
 }
 
-class DistanceResiduals final : public ceres::CostFunction {
+// r_k = d̂(q_k) − d_S(q_k) for the first `rows` rows of the set, and the
+// Jacobian column by column; rows are split over the threads, each computed
+// the same way whichever thread computes it.
+class DistanceResiduals {
  public:
   DistanceResiduals(const Mlp& shape, const DistanceSet& set, Eigen::Index rows, unsigned threads, double cutoff)
-      : shape_(shape), set_(set), rows_(rows), threads_(threads), cutoff_(cutoff) {
-    set_num_residuals(static_cast<int>(rows));
-    mutable_parameter_block_sizes()->push_back(static_cast<std::int32_t>(shape.size()));
-  }
+      : shape_(shape), set_(set), rows_(rows), threads_(threads), cutoff_(cutoff) {}
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool operator()(const double* parameters, double* residuals, double* jacobian) const {
     const auto P = static_cast<Eigen::Index>(shape_.size());
-    Mlp net(shape_.layers(), Eigen::Map<const Eigen::VectorXd>(parameters[0], P));
+    const Mlp net(shape_.layers(), Eigen::Map<const Eigen::VectorXd>(parameters, P));
     std::atomic<bool> finite{true};
     parallel_rows(threads_, rows_, [&](Eigen::Index begin, Eigen::Index end) {
+      std::vector<double> row(static_cast<std::size_t>(P));
       for (Eigen::Index k = begin; k < end; ++k) {
-        const double y = jacobians && jacobians[0]
-                             ? net.evaluate_parameter_gradient(set_.q.col(k).data(), jacobians[0] + k * P)
-                             : net.evaluate(set_.q.col(k).data(), nullptr);
+        const double y = jacobian ? net.evaluate_parameter_gradient(set_.q.col(k).data(), row.data())
+                                  : net.evaluate(set_.q.col(k).data(), nullptr);
         const double d = set_.d[k];
         double r = y - d;
         // Beyond the cutoff only the side matters: d̂ must stay beyond it too.
         if (cutoff_ > 0 && d > cutoff_) r = std::min(y - cutoff_, 0.0);
         else if (cutoff_ > 0 && d < -cutoff_) r = std::max(y + cutoff_, 0.0);
         residuals[k] = r;
-        if (r == 0 && cutoff_ > 0 && std::abs(d) > cutoff_ && jacobians && jacobians[0])
-          std::fill(jacobians[0] + k * P, jacobians[0] + (k + 1) * P, 0.0);
+        if (jacobian) {
+          const bool flat = r == 0 && cutoff_ > 0 && std::abs(d) > cutoff_;
+          for (Eigen::Index i = 0; i < P; ++i) jacobian[i * rows_ + k] = flat ? 0.0 : row[static_cast<std::size_t>(i)];
+        }
         if (!std::isfinite(r)) finite = false;
       }
     });
@@ -86,32 +88,25 @@ Eigen::VectorXd initial_parameters(const std::vector<int>& layers, const Distanc
   return p;
 }
 
-class ProgressCallback final : public ceres::IterationCallback {
- public:
-  ProgressCallback(const TrainingProgress& progress, Eigen::Index rows) : progress_(progress), rows_(rows) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    if (progress_) progress_(s.iteration, std::sqrt(2 * s.cost / static_cast<double>(rows_)));
-    return ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  const TrainingProgress& progress_;
-  Eigen::Index rows_;
-};
-
 }  // namespace
 
 double rmse(const DistanceModel& model, const DistanceSet& set, unsigned threads) {
   if (set.size() == 0) return 0;
-  const unsigned t = thread_count(threads, static_cast<std::uint64_t>(set.size() / 4096 + 1));
-  std::vector<double> partial(t, 0.0);
-  parallel_rows(t, set.size(), [&](Eigen::Index begin, Eigen::Index end) {
-    double s = 0;
-    for (Eigen::Index k = begin; k < end; ++k) {
-      const double e = model.evaluate(set.q.col(k).data(), nullptr) - set.d[k];
-      s += e * e;
+  // Sums over fixed blocks of rows, added in order: the same bits for any
+  // thread count.
+  constexpr Eigen::Index kBlock = 4096;
+  const Eigen::Index blocks = (set.size() + kBlock - 1) / kBlock;
+  std::vector<double> partial(static_cast<std::size_t>(blocks), 0.0);
+  const unsigned t = thread_count(threads, static_cast<std::uint64_t>(blocks));
+  parallel_rows(t, blocks, [&](Eigen::Index first, Eigen::Index last) {
+    for (Eigen::Index b = first; b < last; ++b) {
+      double s = 0;
+      for (Eigen::Index k = b * kBlock; k < std::min(set.size(), (b + 1) * kBlock); ++k) {
+        const double e = model.evaluate(set.q.col(k).data(), nullptr) - set.d[k];
+        s += e * e;
+      }
+      partial[static_cast<std::size_t>(b)] = s;
     }
-    partial[static_cast<std::size_t>(begin * t / set.size())] = s;
   });
   double s = 0;
   for (double v : partial) s += v;
@@ -134,38 +129,30 @@ Mlp train_mlp(const std::vector<int>& layers, const DistanceSet& train, const Di
   for (int restart = 0; restart < o.restarts; ++restart) {
     const Mlp shape(layers, initial_parameters(layers, train, o.seed, restart));
     Eigen::VectorXd theta = shape.parameters();
-    ceres::Problem::Options po;
-    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    problem.AddResidualBlock(new DistanceResiduals(shape, train, rows, threads, o.cutoff), nullptr, theta.data());
-
-    ceres::Solver::Options so;
-    so.minimizer_type = ceres::TRUST_REGION;
-    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = o.max_iterations;
-    so.function_tolerance = o.function_tolerance;
-    so.gradient_tolerance = 1e-14;
-    so.parameter_tolerance = 1e-12;
-    so.num_threads = 1;  // the residual block parallelises itself, deterministically
-    so.logging_type = ceres::SILENT;
-    so.minimizer_progress_to_stdout = false;
-    ProgressCallback callback(progress, rows);
-    so.callbacks.push_back(&callback);
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    if (!summary.IsSolutionUsable())
-      throw RuntimeFailure("train: the optimiser failed: " + summary.message);
+    const DistanceResiduals residuals(shape, train, rows, threads, o.cutoff);
+    LeastSquaresProblem problem;
+    problem.residuals = rows;
+    problem.parameters = static_cast<Eigen::Index>(shape.size());
+    problem.evaluate = std::cref(residuals);
+    LevenbergMarquardtOptions lm;
+    lm.max_iterations = o.max_iterations;
+    lm.function_tolerance = o.function_tolerance;
+    lm.threads = threads;
+    auto tick = [&](int iteration, double cost) {
+      if (progress) progress(iteration, std::sqrt(2 * cost / static_cast<double>(rows)));
+    };
+    const LevenbergMarquardtSummary summary = levenberg_marquardt(problem, theta, lm, tick);
+    if (!summary.usable) throw RuntimeFailure("train: the optimiser failed: " + summary.termination);
 
     const Mlp net(layers, theta);
-    const double v = validation.size() > 0 ? rmse(net, validation, threads) : std::sqrt(2 * summary.final_cost / rows);
+    const double v = validation.size() > 0 ? rmse(net, validation, threads) : std::sqrt(2 * summary.final_cost / static_cast<double>(rows));
     if (v < best_validation) {
       best_validation = v;
       best = net;
-      r.iterations = static_cast<int>(summary.iterations.size());
+      r.iterations = summary.iterations;
       r.train_rmse = std::sqrt(2 * summary.final_cost / static_cast<double>(rows));
       r.validation_rmse = v;
-      r.termination = summary.message;
+      r.termination = summary.termination;
     }
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

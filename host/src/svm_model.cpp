@@ -1,3 +1,4 @@
+#include "hycol/det_math.hpp"
 #include "hycol/svm_model.hpp"
 
 #include <svm.h>
@@ -35,8 +36,7 @@ void silence_libsvm() {
 // Writes x(q) (2n values: cos block, then sin block).
 void features(const double* q, int n, double* x) {
   for (int j = 0; j < n; ++j) {
-    x[j] = std::cos(q[j]);
-    x[n + j] = std::sin(q[j]);
+    det::sincos(q[j], &x[n + j], &x[j]);
   }
 }
 
@@ -98,7 +98,7 @@ SvmModel::SvmModel(int dimension, double gamma, Eigen::MatrixXd support, Eigen::
   if (!support_.allFinite()) throw InputError("svm: support vectors are not finite");
   if (!coefficients_.allFinite()) throw InputError("svm: coefficients are not finite");
   if (!std::isfinite(rho_)) throw InputError("svm: rho is not finite (" + num(rho_) + ")");
-  lipschitz_ = coefficients_.cwiseAbs().sum() * std::sqrt(2 * gamma_) * std::exp(-0.5);
+  lipschitz_ = coefficients_.cwiseAbs().sum() * std::sqrt(2 * gamma_) * det::exp(-0.5);
 }
 
 double SvmModel::evaluate(const double* q, double* gradient) const {
@@ -119,7 +119,7 @@ double SvmModel::evaluate(const double* q, double* gradient) const {
       const double t = x[j] - s[j];
       r2 += t * t;
     }
-    const double term = coefficients_[i] * std::exp(-gamma_ * r2);
+    const double term = coefficients_[i] * det::exp(-gamma_ * r2);
     value += term;
     if (gradient)
       for (Eigen::Index j = 0; j < features_count; ++j) sum_x[j] += term * (x[j] - s[j]);
@@ -145,7 +145,7 @@ double SvmModel::lipschitz_bound(const double* center, double half_width) const 
   features(center, n, x.data());
   const double rho = half_width * std::sqrt(static_cast<double>(n));
   const double r_star = 1 / std::sqrt(2 * gamma_);
-  auto slope = [&](double r) { return 2 * gamma_ * r * std::exp(-gamma_ * r * r); };
+  auto slope = [&](double r) { return 2 * gamma_ * r * det::exp(-gamma_ * r * r); };
   double bound = 0;
   for (Eigen::Index i = 0; i < support_.cols(); ++i) {
     const double r = (x - support_.col(i)).norm();

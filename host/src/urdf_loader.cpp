@@ -6,11 +6,14 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <locale>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <urdf_parser/urdf_parser.h>
 
+#include "hycol/det_math.hpp"
 #include "hycol/error.hpp"
 #include "hycol/mesh_loader.hpp"
 
@@ -38,18 +41,46 @@ std::string one_line(std::string text) {
   return text;
 }
 
-Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
+// urdfdom turns rpy into a quaternion with libm's sin and cos, whose last bits
+// follow the CPU (hycol/det_math.hpp): the rotation is rebuilt here from the
+// rpy text, R = Rz(yaw)·Ry(pitch)·Rx(roll), with the deterministic sincos.
+// `rpy` is the attribute's text (null: none, the identity).
+Eigen::Isometry3d to_isometry(const urdf::Pose& pose, const char* rpy) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  Eigen::Quaterniond r(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
-  t.linear() = r.normalized().toRotationMatrix();
+  double angle[3] = {0, 0, 0};
+  if (rpy != nullptr) {
+    std::istringstream in(rpy);
+    in.imbue(std::locale::classic());
+    if (!(in >> angle[0] >> angle[1] >> angle[2])) {
+      // urdfdom accepted it: keep its quaternion.
+      const Eigen::Quaterniond r(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+      t.linear() = r.normalized().toRotationMatrix();
+      return t;
+    }
+  }
+  double s[3], c[3];
+  for (int i = 0; i < 3; ++i) det::sincos(angle[i], &s[i], &c[i]);
+  Eigen::Matrix3d rx, ry, rz;
+  rx << 1, 0, 0, 0, c[0], -s[0], 0, s[0], c[0];
+  ry << c[1], 0, s[1], 0, 1, 0, -s[1], 0, c[1];
+  rz << c[2], -s[2], 0, s[2], c[2], 0, 0, 0, 1;
+  t.linear() = rz * (ry * rx);
   return t;
+}
+
+const char* origin_rpy(const TiXmlElement* parent) {
+  const TiXmlElement* origin = parent ? parent->FirstChildElement("origin") : nullptr;
+  return origin ? origin->Attribute("rpy") : nullptr;
 }
 
 struct XmlFacts {
   std::vector<std::string> joint_order;  // document order
   std::map<std::string, int> joint_line;
   std::map<std::string, int> link_line;
+  // <origin rpy> texts (absent: no entry / null), kept for to_isometry.
+  std::map<std::string, std::string> joint_rpy;
+  std::map<std::string, std::vector<std::optional<std::string>>> collision_rpy;  // per link, in order
 };
 
 // First pass with tinyxml: XML errors with their line, document order of the
@@ -66,13 +97,21 @@ XmlFacts read_xml_facts(const std::string& path, const std::string& text) {
     const char* name = e->Attribute("name");
     if (name == nullptr) throw InputError(path + ":" + std::to_string(e->Row()) + ": <joint> without a name");
     facts.joint_order.emplace_back(name);
+    if (const char* rpy = origin_rpy(e)) facts.joint_rpy[name] = rpy;
     facts.joint_line[name] = e->Row();
     if (e->FirstChildElement("mimic") != nullptr)
       throw InputError(path + ":" + std::to_string(e->Row()) + ": joint '" + name +
                        "': mimic joints are not supported yet");
   }
   for (const TiXmlElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
-    if (const char* name = e->Attribute("name")) facts.link_line[name] = e->Row();
+    const char* name = e->Attribute("name");
+    if (name == nullptr) continue;
+    facts.link_line[name] = e->Row();
+    auto& rpys = facts.collision_rpy[name];
+    for (const TiXmlElement* c = e->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
+      const char* rpy = origin_rpy(c);
+      rpys.push_back(rpy ? std::optional<std::string>(rpy) : std::nullopt);
+    }
   }
   return facts;
 }
@@ -143,7 +182,9 @@ Model load_urdf(const std::string& urdf_path, const ResourceResolver& resolver, 
       joint.name = uj->name;
       joint.parent_link = static_cast<int>(parent_index);
       joint.child_link = static_cast<int>(link_index);
-      joint.origin = to_isometry(uj->parent_to_joint_origin_transform);
+      const auto rpy = facts.joint_rpy.find(uj->name);
+      joint.origin = to_isometry(uj->parent_to_joint_origin_transform,
+                                 rpy == facts.joint_rpy.end() ? nullptr : rpy->second.c_str());
       switch (uj->type) {
         case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
         case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
@@ -231,7 +272,12 @@ Model load_urdf(const std::string& urdf_path, const ResourceResolver& resolver, 
       CollisionElement element;
       element.link = static_cast<int>(l);
       element.name = uc->name.empty() ? ul->name + "#" + std::to_string(element_number) : uc->name;
-      element.origin = to_isometry(uc->origin);
+      const auto rpys = facts.collision_rpy.find(ul->name);
+      const std::optional<std::string>* rpy =
+          rpys != facts.collision_rpy.end() && static_cast<std::size_t>(element_number) <= rpys->second.size()
+              ? &rpys->second[static_cast<std::size_t>(element_number - 1)]
+              : nullptr;
+      element.origin = to_isometry(uc->origin, rpy && *rpy ? (*rpy)->c_str() : nullptr);
       const urdf::Geometry& g = *uc->geometry;
       auto positive = [&](double v, const char* what) {
         if (!(v > 0) || !std::isfinite(v))

@@ -1,9 +1,10 @@
-// Training the joint-space MLP: Levenberg-Marquardt (Ceres) on the residuals
-// d̂(q_k) − d_S(q_k) of the whole training set, from a seeded Glorot start.
+// Training the joint-space MLP: Levenberg-Marquardt (hycol/levenberg_marquardt.hpp)
+// on the residuals d̂(q_k) − d_S(q_k) of the whole training set, from seeded
+// Glorot starts.
 //
-// The residuals are one Ceres block whose rows are filled by a fixed
-// partition over the threads, so the result is the same for any thread count
-// (Ceres then sums and factorises on one thread). The iterate with the lowest
+// The residual rows are split over the threads and the normal equations are
+// summed in a fixed order, so the network is the same bits for any thread
+// count and on any machine. Of the restarts, the network with the lowest
 // validation RMSE is kept.
 #pragma once
 

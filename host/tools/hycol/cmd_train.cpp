@@ -259,7 +259,7 @@ Command register_train(CLI::App& app) {
       };
       model = std::make_unique<Mlp>(train_mlp(layers, ds.train, ds.validation, args->mlp, &report, tick));
       progress("train", static_cast<std::size_t>(args->mlp.max_iterations), static_cast<std::size_t>(args->mlp.max_iterations));
-      training = {{"optimizer", "Levenberg-Marquardt (Ceres)"}, {"iterations", report.iterations},
+      training = {{"optimizer", "Levenberg-Marquardt (hycol)"}, {"iterations", report.iterations},
                   {"restarts", args->mlp.restarts}, {"cutoff", args->mlp.cutoff},        {"train_rmse", report.train_rmse},
                   {"validation_rmse", report.validation_rmse}, {"termination", report.termination}};
     }
