@@ -223,8 +223,6 @@ nlohmann::json dataset_metadata(const JointSpaceDataset& ds) {
   j["test"] = ds.test.size();
   j["grid_resolution"] = std::vector<int>(ds.grid.resolution.data(), ds.grid.resolution.data() + ds.grid.resolution.size());
   j["collision_checks"] = ds.collision_checks;
-  j["seconds_sampling"] = ds.seconds_sampling;
-  j["seconds_labelling"] = ds.seconds_labelling;
   const Eigen::Index n = p.dimension();
   std::vector<std::string> columns;
   for (const char* prefix : {"q", "d", "w", "g"}) {
@@ -260,6 +258,9 @@ void save_dataset(const std::string& dir, const JointSpaceDataset& ds) {
     grid(k, n) = ds.grid.values[k];
   }
   write_npy(dir + "/grid.npy", grid);
+  // Run facts apart, so that dataset.json is the same bytes on every machine.
+  const nlohmann::json timings{{"seconds_sampling", ds.seconds_sampling}, {"seconds_labelling", ds.seconds_labelling}};
+  write_file_atomically(dir + "/timings.json", timings.dump(2) + "\n");
   // Last: a folder with dataset.json is complete.
   write_file_atomically(dir + "/dataset.json", dataset_metadata(ds).dump(2) + "\n");
 }
@@ -298,8 +299,14 @@ JointSpaceDataset load_dataset(const std::string& dir, const Robot& robot) {
     ds.surface_spacing_median = j.at("surface_spacing_median").get<double>();
     ds.surface_spacing_max = j.at("surface_spacing_max").get<double>();
     ds.collision_checks = j.at("collision_checks").get<std::uint64_t>();
-    ds.seconds_sampling = j.at("seconds_sampling").get<double>();
-    ds.seconds_labelling = j.at("seconds_labelling").get<double>();
+    // timings.json is informative only: a dataset copied without it still loads.
+    if (std::ifstream t(dir + "/timings.json"); t) {
+      const nlohmann::json timings = nlohmann::json::parse(t, nullptr, false);
+      if (timings.is_object()) {
+        ds.seconds_sampling = timings.value("seconds_sampling", 0.0);
+        ds.seconds_labelling = timings.value("seconds_labelling", 0.0);
+      }
+    }
     const auto resolution = j.at("grid_resolution").get<std::vector<int>>();
     const Eigen::Index n = ds.problem.dimension();
     if (resolution.size() != static_cast<std::size_t>(n)) throw InputError(meta_path + ": grid_resolution: wrong size");

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "hycol/det_math.hpp"
 #include "hycol/svm_model.hpp"
 #include "test_support.hpp"
 
@@ -274,7 +275,9 @@ TEST(SvmModel, UsesOnlyTheFirstMaxTrainRows) {
     double nearest = std::numeric_limits<double>::infinity();
     for (Eigen::Index k = 0; k < 200; ++k) {
       Eigen::VectorXd x(4);
-      x << std::cos(set.q(0, k)), std::cos(set.q(1, k)), std::sin(set.q(0, k)), std::sin(set.q(1, k));
+      // The model's features come from the deterministic sincos (hycol/det_math.hpp).
+      x << hycol::det::cos(set.q(0, k)), hycol::det::cos(set.q(1, k)), hycol::det::sin(set.q(0, k)),
+          hycol::det::sin(set.q(1, k));
       nearest = std::min(nearest, (x - model.support_vectors().col(i)).norm());
     }
     EXPECT_EQ(nearest, 0) << "support vector " << i;

@@ -150,7 +150,10 @@ json evaluate_and_write(const Robot& robot, const JointSpaceDataset& ds, const D
   out["tool_version"] = HYCOL_VERSION;
 
   const std::string tag = model_tag(model);
+  // The model file holds what the network and its offsets are made of, the
+  // same bytes on every machine; the run facts (times) stay in metrics.json.
   json saved = out;
+  for (const char* run_fact : {"train_seconds", "sample_seconds", "certify_seconds", "evaluation_ns"}) saved.erase(run_fact);
   saved["model_data"] = model_json(model);
   write_file_atomically(r.dir + "/" + tag + ".json", saved.dump(2) + "\n");
   std::vector<std::string> pictures;
@@ -195,6 +198,7 @@ Command register_train(CLI::App& app) {
     CertificateOptions certificate;
     bool no_plots = false;
     bool resample = false;
+    std::uint64_t train_seed = 0;
   };
   auto args = std::make_shared<Args>();
   args->svm.gamma = 10;
@@ -208,6 +212,8 @@ Command register_train(CLI::App& app) {
   cmd->add_flag("--resample", args->resample, "Sample a new dataset even if the folder has one");
   cmd->add_option("--iterations", args->mlp.max_iterations, "MLP: Levenberg-Marquardt iterations")->capture_default_str();
   cmd->add_option("--restarts", args->mlp.restarts, "MLP: random starts, best on validation kept")->capture_default_str();
+  cmd->add_option("--train-seed", args->train_seed, "MLP: seed of the random starts (0: the dataset's --seed)")
+      ->capture_default_str();
   cmd->add_option("--cutoff", args->mlp.cutoff,
                   "MLP: beyond this |d_S| (rad) only the side is fitted (0: least squares everywhere)")
       ->capture_default_str();
@@ -240,7 +246,7 @@ Command register_train(CLI::App& app) {
     const JointSpaceDataset ds = dataset_in(robot, problem, args->dir, args->dataset, args->resample, &sample_seconds);
     ProgressReporter progress;
     const unsigned threads = args->dataset.threads;
-    args->mlp.seed = args->dataset.seed;
+    args->mlp.seed = args->train_seed != 0 ? args->train_seed : ds.options.seed;
     args->mlp.threads = threads;
 
     const auto t_train = Clock::now();
@@ -260,7 +266,7 @@ Command register_train(CLI::App& app) {
       model = std::make_unique<Mlp>(train_mlp(layers, ds.train, ds.validation, args->mlp, &report, tick));
       progress("train", static_cast<std::size_t>(args->mlp.max_iterations), static_cast<std::size_t>(args->mlp.max_iterations));
       training = {{"optimizer", "Levenberg-Marquardt (hycol)"}, {"iterations", report.iterations},
-                  {"restarts", args->mlp.restarts}, {"cutoff", args->mlp.cutoff},        {"train_rmse", report.train_rmse},
+                  {"restarts", args->mlp.restarts}, {"seed", args->mlp.seed}, {"cutoff", args->mlp.cutoff},        {"train_rmse", report.train_rmse},
                   {"validation_rmse", report.validation_rmse}, {"termination", report.termination}};
     }
     const double train_seconds = since(t_train);
