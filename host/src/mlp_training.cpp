@@ -73,9 +73,12 @@ class DistanceResiduals {
 };
 
 // Glorot-uniform weights, zero biases, output bias at the mean target.
+// Restart r starts where a single run with seed + r starts, so the best of
+// --restarts K from seed s is the best of the single runs s ... s + K − 1
+// (which is how docs/joint-space.md measures the spread over seeds).
 Eigen::VectorXd initial_parameters(const std::vector<int>& layers, const DistanceSet& train, std::uint64_t seed,
                                    int restart) {
-  std::mt19937_64 rng = chunk_generator(seed, 1000 + static_cast<std::uint64_t>(restart));
+  std::mt19937_64 rng = chunk_generator(seed + static_cast<std::uint64_t>(restart), 1000);
   Eigen::VectorXd p = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(mlp_parameter_count(layers)));
   Eigen::Index at = 0;
   for (std::size_t l = 0; l + 1 < layers.size(); ++l) {

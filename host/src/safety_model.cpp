@@ -400,8 +400,12 @@ struct Builder {
       if (!mesh || !seen.insert(mesh->path).second) continue;
       d.inputs.push_back({input_name(mesh->path, mesh->uri), mesh->path, ""});
     }
-    d.inputs.push_back({input_name(d.pairs_path, ""), d.pairs_path, ""});
-    for (const SafetyNetwork& n : d.networks) d.inputs.push_back({input_name(n.file, ""), n.file, model_file_content(n.file)});
+    // The pairs file and the model files are named by role, not by where they
+    // are: the same inputs from another folder (the demo's build/demo/) give
+    // the same tables.
+    d.inputs.push_back({"pairs.json", d.pairs_path, ""});
+    for (const SafetyNetwork& n : d.networks)
+      d.inputs.push_back({"models/" + fs::path(n.file).filename().generic_string(), n.file, model_file_content(n.file)});
     d.content_hash = safety_content_hash(d.generator_version, d.inputs);
   }
 };
@@ -451,7 +455,8 @@ std::string safety_content_hash(const std::string& generator_version, const std:
   return hex;
 }
 
-SafetyModelDescription describe_safety_model(const Robot& robot, const std::string& models_dir) {
+SafetyModelDescription describe_safety_model(const Robot& robot, const std::string& models_dir,
+                                             const std::string& pairs_path) {
   const RobotConfig& config = robot.config;
   if (config.path.empty())
     throw InputError(robot.urdf_path + ": hycol generate needs a robot config (robot.yaml, with pairs.json beside it), not a bare URDF");
@@ -461,7 +466,7 @@ SafetyModelDescription describe_safety_model(const Robot& robot, const std::stri
   d.generator_version = std::string("hycol ") + HYCOL_VERSION;
   d.config_path = config.path;
   d.urdf_path = robot.urdf_path;
-  d.pairs_path = (fs::path(config.path).parent_path() / "pairs.json").string();
+  d.pairs_path = pairs_path.empty() ? (fs::path(config.path).parent_path() / "pairs.json").string() : pairs_path;
   if (!is_c_identifier(d.name))
     throw InputError(config.path + ": name: '" + d.name +
                      "' is not a C identifier (letters, digits and _; the generated symbols are hycol_<name>_f32, ...)");

@@ -43,9 +43,11 @@ std::string quote(const std::string& arg) {
 }
 }  // namespace
 
-CliResult run_cli(const std::vector<std::string>& args) {
+CliResult run_cli(const std::vector<std::string>& args, const std::vector<std::string>& env) {
   const std::string dir = temp_dir("cli");
-  std::string command = quote(HYCOL_CLI_PATH);
+  std::string command = env.empty() ? "" : "env";
+  for (const auto& e : env) command += " " + quote(e);
+  command += (command.empty() ? "" : " ") + quote(HYCOL_CLI_PATH);
   for (const auto& a : args) command += " " + quote(a);
   command += " >" + quote(dir + "/out") + " 2>" + quote(dir + "/err") + " </dev/null";
   const int status = std::system(command.c_str());

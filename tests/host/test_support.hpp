@@ -26,8 +26,9 @@ struct CliResult {
   std::string out;
   std::string err;
 };
-// Runs the hycol binary with `args` (no shell quoting needed for plain words).
-CliResult run_cli(const std::vector<std::string>& args);
+// Runs the hycol binary with `args` (no shell quoting needed for plain words),
+// with `env` ("NAME=value" each) added to its environment.
+CliResult run_cli(const std::vector<std::string>& args, const std::vector<std::string>& env = {});
 
 // A fresh empty folder under the test temp dir.
 std::string temp_dir(const std::string& name);

@@ -99,7 +99,9 @@ std::string safety_models_dir(const Robot& robot, const std::string& models_dir 
 // robot name that is not a C identifier, a missing or stale pairs.json, a
 // missing or unusable model file, a prismatic joint in the model, a missing
 // torque limit, or a count beyond the firmware's capacities (model.h).
-SafetyModelDescription describe_safety_model(const Robot& robot, const std::string& models_dir = "");
+// `pairs_path`: the triage's pairs file (default: pairs.json beside the config).
+SafetyModelDescription describe_safety_model(const Robot& robot, const std::string& models_dir = "",
+                                             const std::string& pairs_path = "");
 
 // FNV-1a 64 of the generator version and every input (name, size, bytes), as hex.
 std::string safety_content_hash(const std::string& generator_version, const std::vector<SafetyInput>& inputs);

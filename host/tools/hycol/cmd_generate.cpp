@@ -1,4 +1,4 @@
-// hycol generate ROBOT -o DIR [--models DIR]
+// hycol generate ROBOT -o DIR [--models DIR] [--pairs FILE]
 // Writes the robot's hybrid collision model as C sources for the firmware
 // (docs/generate.md): DIR/hycol_model_<name>.h, <name>_info.c, <name>_f32.c,
 // <name>_q.c. Every check runs before the first byte is written; the four
@@ -100,7 +100,7 @@ Command register_generate(CLI::App& app) {
   auto* cmd = app.add_subcommand("generate", "Write the firmware's C tables of the hybrid collision model (float and fixed point)");
   struct Args {
     RobotArgs robot;
-    std::string dir, models;
+    std::string dir, models, pairs;
     bool table = false;
   };
   auto args = std::make_shared<Args>();
@@ -108,12 +108,13 @@ Command register_generate(CLI::App& app) {
   cmd->add_option("-o,--output", args->dir, "Folder of the generated sources (created)")->required();
   cmd->add_option("--models", args->models,
                   "Folder of the trained joint-space networks (default: the config's `models`, else models/ beside it)");
+  cmd->add_option("--pairs", args->pairs, "The triage's pairs file (default: pairs.json beside the config)");
   cmd->add_flag("--table", args->table,
                 "Also print the per-pair table: class, model, offset, lost range, false negatives");
   return [args]() {
     const auto t0 = std::chrono::steady_clock::now();
     const Robot robot = load(args->robot);
-    const SafetyModelDescription d = describe_safety_model(robot, args->models);
+    const SafetyModelDescription d = describe_safety_model(robot, args->models, args->pairs);
     const GeneratedSources sources = generate_c_sources(d);
     std::error_code ec;
     std::filesystem::create_directories(args->dir, ec);
