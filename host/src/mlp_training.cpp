@@ -116,6 +116,24 @@ double rmse(const DistanceModel& model, const DistanceSet& set, unsigned threads
   return std::sqrt(s / static_cast<double>(set.size()));
 }
 
+double lost_at_zero_false_negatives_pct(const DistanceModel& model, const DistanceSet& set, unsigned threads) {
+  Eigen::VectorXd d(set.size());
+  const unsigned t = thread_count(threads, static_cast<std::uint64_t>(set.size() / 4096 + 1));
+  parallel_rows(t, set.size(), [&](Eigen::Index begin, Eigen::Index end) {
+    for (Eigen::Index k = begin; k < end; ++k) d[k] = model.evaluate(set.q.col(k).data(), nullptr);
+  });
+  double offset = 0;
+  for (Eigen::Index k = 0; k < set.size(); ++k)
+    if (set.colliding(k)) offset = std::max(offset, d[k]);
+  Eigen::Index free = 0, lost = 0;
+  for (Eigen::Index k = 0; k < set.size(); ++k)
+    if (!set.colliding(k)) {
+      ++free;
+      lost += d[k] - offset <= 0;
+    }
+  return free ? 100.0 * static_cast<double>(lost) / static_cast<double>(free) : 0.0;
+}
+
 Mlp train_mlp(const std::vector<int>& layers, const DistanceSet& train, const DistanceSet& validation,
               const MlpTrainingOptions& o, MlpTrainingReport* report, const TrainingProgress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -127,8 +145,8 @@ Mlp train_mlp(const std::vector<int>& layers, const DistanceSet& train, const Di
   const unsigned threads = thread_count(o.threads, ~0ull);
 
   Mlp best(layers, initial_parameters(layers, train, o.seed, 0));
-  double best_validation = std::numeric_limits<double>::infinity();
   MlpTrainingReport r;
+  bool have_best = false;
   for (int restart = 0; restart < o.restarts; ++restart) {
     const Mlp shape(layers, initial_parameters(layers, train, o.seed, restart));
     Eigen::VectorXd theta = shape.parameters();
@@ -148,15 +166,26 @@ Mlp train_mlp(const std::vector<int>& layers, const DistanceSet& train, const Di
     if (!summary.usable) throw RuntimeFailure("train: the optimiser failed: " + summary.termination);
 
     const Mlp net(layers, theta);
-    const double v = validation.size() > 0 ? rmse(net, validation, threads) : std::sqrt(2 * summary.final_cost / static_cast<double>(rows));
-    if (v < best_validation) {
-      best_validation = v;
+    MlpRestartReport rr;
+    rr.seed = o.seed + static_cast<std::uint64_t>(restart);
+    rr.iterations = summary.iterations;
+    rr.train_rmse = std::sqrt(2 * summary.final_cost / static_cast<double>(rows));
+    const DistanceSet& judge = validation.size() > 0 ? validation : train;
+    rr.validation_rmse = rmse(net, judge, threads);
+    rr.validation_lost_pct = lost_at_zero_false_negatives_pct(net, judge, threads);
+    const bool better = !have_best || rr.validation_lost_pct < r.validation_lost_pct ||
+                        (rr.validation_lost_pct == r.validation_lost_pct && rr.validation_rmse < r.validation_rmse);
+    if (better) {
+      have_best = true;
       best = net;
-      r.iterations = summary.iterations;
-      r.train_rmse = std::sqrt(2 * summary.final_cost / static_cast<double>(rows));
-      r.validation_rmse = v;
+      r.iterations = rr.iterations;
+      r.train_rmse = rr.train_rmse;
+      r.validation_rmse = rr.validation_rmse;
+      r.validation_lost_pct = rr.validation_lost_pct;
+      r.seed = rr.seed;
       r.termination = summary.termination;
     }
+    r.restarts.push_back(rr);
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (report) *report = r;

@@ -267,7 +267,13 @@ Command register_train(CLI::App& app) {
       progress("train", static_cast<std::size_t>(args->mlp.max_iterations), static_cast<std::size_t>(args->mlp.max_iterations));
       training = {{"optimizer", "Levenberg-Marquardt (hycol)"}, {"iterations", report.iterations},
                   {"restarts", args->mlp.restarts}, {"seed", args->mlp.seed}, {"cutoff", args->mlp.cutoff},        {"train_rmse", report.train_rmse},
-                  {"validation_rmse", report.validation_rmse}, {"termination", report.termination}};
+                  {"validation_rmse", report.validation_rmse}, {"validation_lost_pct", report.validation_lost_pct},
+                  {"kept_seed", report.seed}, {"termination", report.termination}};
+      json starts = json::array();
+      for (const MlpRestartReport& s : report.restarts)
+        starts.push_back({{"seed", s.seed}, {"iterations", s.iterations}, {"train_rmse", s.train_rmse},
+                          {"validation_rmse", s.validation_rmse}, {"validation_lost_pct", s.validation_lost_pct}});
+      training["starts"] = starts;
     }
     const double train_seconds = since(t_train);
 
