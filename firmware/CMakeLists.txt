@@ -14,3 +14,6 @@ target_compile_options(hycol_fw_model PRIVATE -ffp-contract=fast -fno-math-errno
 if(NOT CMAKE_CROSSCOMPILING)
   target_link_libraries(hycol_fw_model PUBLIC m hycol_sanitizers)
 endif()
+
+# The motor-driver CAN codecs of the gateway (MIT mode, moteus CAN FD).
+add_subdirectory(can)

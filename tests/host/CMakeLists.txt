@@ -40,6 +40,9 @@ target_compile_definitions(test_fw_model PRIVATE HYCOL_FW_EVAL_PATH="$<TARGET_FI
 add_dependencies(test_fw_model hycol-fw-eval)
 hycol_add_test(test_determinism determinism test_det_math.cpp test_levenberg_marquardt.cpp)
 hycol_add_test(test_reproducibility reproducibility test_reproducibility.cpp)
+# The gateway's driver codecs (firmware/can): golden vectors (label loop, #7).
+hycol_add_test(test_can loop test_can_codecs.cpp)
+target_link_libraries(test_can PRIVATE hycol_fw_can)
 hycol_add_test(test_joint_space joint_space test_surface_sampling.cpp test_surface_distance.cpp test_mlp.cpp
   test_conservative_offset.cpp test_fourier_model.cpp test_svm_model.cpp test_field_plots.cpp test_cli_train.cpp)
 

@@ -1,0 +1,353 @@
+#include "hycol/can/moteus.h"
+
+#include <float.h>
+
+enum { kWrite = 0x00, kRead = 0x10, kReply = 0x20, kWriteError = 0x30, kReadError = 0x31, kNop = 0x50 };
+
+/* Register kinds: which row of the scaling table applies. */
+typedef enum { kPosition, kVelocity, kTorque, kScale, kVoltage, kTemperature, kTime, kInteger } kind;
+
+/* Counts per unit (the inverse of the documented LSB) for int8, int16,
+ * int32. Multiplying by these, not by the LSB, keeps the scale exact: 0.0001
+ * has no float, 10000 has (only 2147483647 rounds, to 2^31). */
+static const float kCountsPerUnit[8][3] = {
+    {100.0f, 10000.0f, 100000.0f},  /* position, rev */
+    {10.0f, 4000.0f, 100000.0f},    /* velocity, rev/s */
+    {2.0f, 100.0f, 1000.0f},        /* torque, N*m */
+    {127.0f, 32767.0f, 2147483647.0f}, /* kp/kd scale */
+    {2.0f, 10.0f, 1000.0f},         /* voltage, V */
+    {1.0f, 10.0f, 1000.0f},         /* temperature, C */
+    {100.0f, 1000.0f, 1000000.0f},  /* time, s */
+    {1.0f, 1.0f, 1.0f}};            /* mode, fault */
+
+static const int32_t kIntMax[3] = {127, 32767, 2147483647};
+static const uint32_t kWidth[4] = {1u, 2u, 4u, 4u};
+
+/* NaN fails both comparisons. */
+static int is_finite(float x) { return x >= -FLT_MAX && x <= FLT_MAX; }
+
+static uint32_t float_bits(float x) {
+  union {
+    float f;
+    uint32_t u;
+  } v;
+  v.f = x;
+  return v.u;
+}
+
+static float bits_float(uint32_t u) {
+  union {
+    uint32_t u;
+    float f;
+  } v;
+  v.u = u;
+  return v.f;
+}
+
+/* ---- encoding ------------------------------------------------------------ */
+
+/* Errors stick: the first one wins and later writes are dropped, so the
+ * builders below need no check after every byte. */
+typedef struct {
+  uint8_t data[HYCOL_CAN_MAX_LEN];
+  uint32_t len;
+  int32_t err;
+} writer;
+
+static void put(writer* w, uint32_t byte) {
+  if (w->err != HYCOL_CAN_OK) return;
+  if (w->len >= HYCOL_CAN_MAX_LEN) {
+    w->err = HYCOL_CAN_ERR_CAPACITY;
+    return;
+  }
+  w->data[w->len++] = (uint8_t)(byte & 0xFFu);
+}
+
+static void fail(writer* w, int32_t err) {
+  if (w->err == HYCOL_CAN_OK) w->err = err;
+}
+
+static void put_varuint(writer* w, uint32_t value) {
+  for (uint32_t i = 0; i < 5u; ++i) {
+    const uint32_t low = value & 0x7Fu;
+    value >>= 7;
+    put(w, value != 0u ? (low | 0x80u) : low);
+    if (value == 0u) return;
+  }
+}
+
+static void put_header(writer* w, uint32_t base, hycol_moteus_res res, uint32_t count, uint32_t reg) {
+  const uint32_t type = base | ((uint32_t)res << 2);
+  if (count >= 1u && count <= 3u) {
+    put(w, type | count);
+  } else {
+    put(w, type);
+    put_varuint(w, count);
+  }
+  put_varuint(w, reg);
+}
+
+static void put_le(writer* w, uint32_t u, uint32_t width) {
+  for (uint32_t i = 0; i < width; ++i) put(w, u >> (8u * i));
+}
+
+/* x in units of k, at resolution res. NaN only where nan_ok (the position
+ * command), as the type's reserved most negative integer. */
+static void put_value(writer* w, kind k, hycol_moteus_res res, float x, bool nan_ok) {
+  const bool nan = x != x;
+  if (nan ? !nan_ok : !is_finite(x)) {
+    fail(w, HYCOL_CAN_ERR_NOT_FINITE);
+    return;
+  }
+  if (res == HYCOL_MOTEUS_F32) {
+    put_le(w, float_bits(x), 4u);
+    return;
+  }
+  const uint32_t r = (uint32_t)res;
+  const int32_t max = kIntMax[r];
+  int32_t count;
+  if (nan) {
+    count = -max - 1;
+  } else {
+    const float scaled = x * kCountsPerUnit[k][r];
+    /* Casts are defined only inside int32; the width check follows. */
+    if (!(scaled > -2147483648.0f && scaled < 2147483648.0f)) {
+      fail(w, HYCOL_CAN_ERR_RANGE);
+      return;
+    }
+    count = (int32_t)scaled; /* toward zero; the fraction is exact in float */
+    const float frac = scaled - (float)count;
+    if (frac >= 0.5f) ++count;
+    if (frac <= -0.5f) --count;
+    /* -max - 1 is NaN: a finite value may not produce it. */
+    if (count > max || count < -max) {
+      fail(w, HYCOL_CAN_ERR_RANGE);
+      return;
+    }
+  }
+  put_le(w, (uint32_t)count, kWidth[r]);
+}
+
+static bool res_ok(hycol_moteus_res res) { return (uint32_t)res <= (uint32_t)HYCOL_MOTEUS_IGNORE; }
+
+int32_t hycol_moteus_arbitration_id(const hycol_moteus_address* addr, bool reply, uint32_t* id,
+                                    uint8_t* flags) {
+  if (addr == 0 || id == 0 || flags == 0) return HYCOL_CAN_ERR_ARGUMENT;
+  if (addr->source > 0x7Fu || addr->destination > 0x7Fu || addr->can_prefix > 0x1FFFu)
+    return HYCOL_CAN_ERR_ARGUMENT;
+  const uint32_t value = ((uint32_t)addr->can_prefix << 16) |
+                         (((uint32_t)addr->source | (reply ? 0x80u : 0u)) << 8) | addr->destination;
+  *id = value;
+  *flags = (uint8_t)(HYCOL_CAN_FD | HYCOL_CAN_BRS | (value > 0x7FFu ? HYCOL_CAN_EXTENDED : 0u));
+  return HYCOL_CAN_OK;
+}
+
+static void put_mode(writer* w, uint32_t mode) {
+  put_header(w, kWrite, HYCOL_MOTEUS_INT8, 1u, HYCOL_MOTEUS_REG_MODE);
+  put(w, mode);
+}
+
+static void put_query(writer* w) {
+  put_header(w, kRead, HYCOL_MOTEUS_INT16, 4u, HYCOL_MOTEUS_REG_MODE);
+  put_header(w, kRead, HYCOL_MOTEUS_INT8, 3u, HYCOL_MOTEUS_REG_VOLTAGE);
+}
+
+/* Pads and copies out: out is written only when everything succeeded. */
+static int32_t finish(writer* w, const hycol_moteus_address* addr, bool reply, hycol_can_frame* out) {
+  if (w->err != HYCOL_CAN_OK) return w->err;
+  uint32_t id;
+  uint8_t flags;
+  const int32_t rc = hycol_moteus_arbitration_id(addr, reply, &id, &flags);
+  if (rc != HYCOL_CAN_OK) return rc;
+  const uint8_t len = hycol_can_fd_round_len(w->len);
+  if (len == 0u) return HYCOL_CAN_ERR_CAPACITY;
+  out->id = id;
+  out->flags = flags;
+  out->len = len;
+  for (uint32_t i = 0; i < HYCOL_CAN_MAX_LEN; ++i) out->data[i] = i < w->len ? w->data[i] : (uint8_t)kNop;
+  return HYCOL_CAN_OK;
+}
+
+static int32_t encode_mode(const hycol_moteus_address* addr, uint32_t mode, bool query, hycol_can_frame* out) {
+  if (addr == 0 || out == 0) return HYCOL_CAN_ERR_ARGUMENT;
+  writer w;
+  w.len = 0u; /* data[] stays unset: only data[0..len) is ever read */
+  w.err = HYCOL_CAN_OK;
+  put_mode(&w, mode);
+  if (query) put_query(&w);
+  return finish(&w, addr, query, out);
+}
+
+int32_t hycol_moteus_encode_position(const hycol_moteus_address* addr,
+                                     const hycol_moteus_position_command* command,
+                                     const hycol_moteus_position_format* format, bool query,
+                                     hycol_can_frame* out) {
+  if (addr == 0 || command == 0 || format == 0 || out == 0) return HYCOL_CAN_ERR_ARGUMENT;
+  /* 0x020..0x024 in register order. */
+  const hycol_moteus_res res[5] = {format->position, format->velocity, format->feedforward_torque,
+                                   format->kp_scale, format->kd_scale};
+  const float value[5] = {command->position, command->velocity, command->feedforward_torque,
+                          command->kp_scale, command->kd_scale};
+  static const kind kinds[5] = {kPosition, kVelocity, kTorque, kScale, kScale};
+  for (uint32_t i = 0; i < 5u; ++i) {
+    if (!res_ok(res[i])) return HYCOL_CAN_ERR_ARGUMENT;
+  }
+  if (!res_ok(format->watchdog_timeout) || format->position == HYCOL_MOTEUS_IGNORE)
+    return HYCOL_CAN_ERR_ARGUMENT;
+  /* Scales above 1 would amplify the configured gains, below 0 invert them. */
+  for (uint32_t i = 3u; i < 5u; ++i) {
+    if (res[i] != HYCOL_MOTEUS_IGNORE && is_finite(value[i]) && !(value[i] >= 0.0f && value[i] <= 1.0f))
+      return HYCOL_CAN_ERR_RANGE;
+  }
+  if (format->watchdog_timeout != HYCOL_MOTEUS_IGNORE && is_finite(command->watchdog_timeout) &&
+      command->watchdog_timeout < 0.0f)
+    return HYCOL_CAN_ERR_RANGE;
+
+  writer w;
+  w.len = 0u;
+  w.err = HYCOL_CAN_OK;
+  put_mode(&w, HYCOL_MOTEUS_MODE_POSITION); /* the mode must precede the other registers */
+  for (uint32_t i = 0; i < 5u; ++i) {
+    if (res[i] == HYCOL_MOTEUS_IGNORE) continue;
+    if (i == 0u || res[i] != res[i - 1u]) {
+      uint32_t run = 1u;
+      while (i + run < 5u && res[i + run] == res[i]) ++run;
+      put_header(&w, kWrite, res[i], run, HYCOL_MOTEUS_REG_CMD_POSITION + i);
+    }
+    put_value(&w, kinds[i], res[i], value[i], i == 0u);
+  }
+  if (format->watchdog_timeout != HYCOL_MOTEUS_IGNORE) {
+    put_header(&w, kWrite, format->watchdog_timeout, 1u, HYCOL_MOTEUS_REG_CMD_WATCHDOG);
+    put_value(&w, kTime, format->watchdog_timeout, command->watchdog_timeout, false);
+  }
+  if (query) put_query(&w);
+  return finish(&w, addr, query, out);
+}
+
+int32_t hycol_moteus_encode_stop(const hycol_moteus_address* addr, bool query, hycol_can_frame* out) {
+  return encode_mode(addr, HYCOL_MOTEUS_MODE_STOPPED, query, out);
+}
+
+int32_t hycol_moteus_encode_brake(const hycol_moteus_address* addr, bool query, hycol_can_frame* out) {
+  return encode_mode(addr, HYCOL_MOTEUS_MODE_BRAKE, query, out);
+}
+
+int32_t hycol_moteus_encode_query(const hycol_moteus_address* addr, hycol_can_frame* out) {
+  if (addr == 0 || out == 0) return HYCOL_CAN_ERR_ARGUMENT;
+  writer w;
+  w.len = 0u;
+  w.err = HYCOL_CAN_OK;
+  put_query(&w);
+  return finish(&w, addr, true, out);
+}
+
+/* ---- decoding ------------------------------------------------------------ */
+
+typedef struct {
+  const uint8_t* data;
+  uint32_t len;
+  uint32_t pos;
+} reader;
+
+static int32_t get_varuint(reader* r, uint32_t* value) {
+  uint32_t result = 0u;
+  for (uint32_t i = 0; i < 5u; ++i) {
+    if (r->pos >= r->len) return HYCOL_CAN_ERR_TRUNCATED;
+    const uint32_t byte = r->data[r->pos++];
+    /* The fifth byte carries bits 28..31 only. */
+    if (i == 4u && byte > 0x0Fu) return HYCOL_CAN_ERR_MALFORMED;
+    result |= (byte & 0x7Fu) << (7u * i);
+    if ((byte & 0x80u) == 0u) {
+      *value = result;
+      return HYCOL_CAN_OK;
+    }
+  }
+  return HYCOL_CAN_ERR_MALFORMED;
+}
+
+/* The most negative count (NaN) gives NaN for float registers; integer
+ * registers (mode, fault) have no NaN, so it is malformed there. */
+static int32_t store(hycol_moteus_reply* out, uint32_t reg, hycol_moteus_res res, uint32_t raw) {
+  kind k = kInteger;
+  float* real = 0;
+  int32_t* integer = 0;
+  uint32_t bit;
+  switch (reg) {
+    case HYCOL_MOTEUS_REG_MODE: integer = &out->mode; bit = HYCOL_MOTEUS_HAS_MODE; break;
+    case HYCOL_MOTEUS_REG_POSITION: k = kPosition; real = &out->position; bit = HYCOL_MOTEUS_HAS_POSITION; break;
+    case HYCOL_MOTEUS_REG_VELOCITY: k = kVelocity; real = &out->velocity; bit = HYCOL_MOTEUS_HAS_VELOCITY; break;
+    case HYCOL_MOTEUS_REG_TORQUE: k = kTorque; real = &out->torque; bit = HYCOL_MOTEUS_HAS_TORQUE; break;
+    case HYCOL_MOTEUS_REG_VOLTAGE: k = kVoltage; real = &out->voltage; bit = HYCOL_MOTEUS_HAS_VOLTAGE; break;
+    case HYCOL_MOTEUS_REG_TEMPERATURE:
+      k = kTemperature;
+      real = &out->temperature;
+      bit = HYCOL_MOTEUS_HAS_TEMPERATURE;
+      break;
+    case HYCOL_MOTEUS_REG_FAULT: integer = &out->fault; bit = HYCOL_MOTEUS_HAS_FAULT; break;
+    default: return HYCOL_CAN_OK; /* a register this decoder does not report */
+  }
+  if (res == HYCOL_MOTEUS_F32) {
+    const float f = bits_float(raw);
+    if (integer != 0) {
+      if (!(f > -2147483648.0f && f < 2147483648.0f)) return HYCOL_CAN_ERR_MALFORMED;
+      *integer = (int32_t)f;
+    } else {
+      *real = f;
+    }
+  } else {
+    const uint32_t r = (uint32_t)res;
+    const uint32_t magnitude_mask = (1u << (8u * kWidth[r] - 1u)) - 1u;
+    /* Two's complement sign extension in defined arithmetic. */
+    const int32_t count = (raw & ~magnitude_mask) != 0u
+                              ? (int32_t)(raw & magnitude_mask) - (int32_t)magnitude_mask - 1
+                              : (int32_t)raw;
+    const bool nan = count == -kIntMax[r] - 1;
+    if (integer != 0) {
+      if (nan) return HYCOL_CAN_ERR_MALFORMED;
+      *integer = count;
+    } else {
+      *real = nan ? bits_float(0x7FC00000u) : (float)count / kCountsPerUnit[k][r];
+    }
+  }
+  out->present |= bit;
+  return HYCOL_CAN_OK;
+}
+
+int32_t hycol_moteus_decode_reply(const hycol_can_frame* frame, hycol_moteus_reply* out) {
+  if (frame == 0 || out == 0) return HYCOL_CAN_ERR_ARGUMENT;
+  if (frame->len == 0u || !hycol_can_fd_len_ok(frame->len)) return HYCOL_CAN_ERR_LENGTH;
+  hycol_moteus_reply r = {0};
+  r.destination = (uint8_t)(frame->id & 0xFFu);
+  r.source = (uint8_t)((frame->id >> 8) & 0x7Fu);
+  r.can_prefix = (uint16_t)((frame->id >> 16) & 0x1FFFu);
+  reader rd = {frame->data, frame->len, 0u};
+  /* Every pass consumes at least one byte: at most len passes. */
+  for (uint32_t pass = 0; pass < HYCOL_CAN_MAX_LEN && rd.pos < rd.len; ++pass) {
+    const uint32_t type = rd.data[rd.pos++];
+    if (type == kNop) continue;
+    if (type == kWriteError || type == kReadError) return HYCOL_CAN_ERR_REMOTE;
+    if ((type & 0xF0u) != kReply) return HYCOL_CAN_ERR_MALFORMED;
+    const hycol_moteus_res res = (hycol_moteus_res)((type >> 2) & 3u);
+    uint32_t count = type & 3u;
+    int32_t rc;
+    if (count == 0u) {
+      rc = get_varuint(&rd, &count);
+      if (rc != HYCOL_CAN_OK) return rc;
+      if (count == 0u) return HYCOL_CAN_ERR_MALFORMED;
+    }
+    uint32_t reg;
+    rc = get_varuint(&rd, &reg);
+    if (rc != HYCOL_CAN_OK) return rc;
+    const uint32_t width = kWidth[(uint32_t)res];
+    if (count > (rd.len - rd.pos) / width) return HYCOL_CAN_ERR_TRUNCATED;
+    if (reg > 0xFFFFFFFFu - count) return HYCOL_CAN_ERR_MALFORMED; /* register numbers would wrap */
+    for (uint32_t i = 0; i < count; ++i) {
+      uint32_t raw = 0u;
+      for (uint32_t b = 0; b < width; ++b) raw |= (uint32_t)rd.data[rd.pos++] << (8u * b);
+      rc = store(&r, reg + i, res, raw);
+      if (rc != HYCOL_CAN_OK) return rc;
+    }
+  }
+  *out = r;
+  return HYCOL_CAN_OK;
+}
