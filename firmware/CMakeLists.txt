@@ -17,3 +17,6 @@ endif()
 
 # The motor-driver CAN codecs of the gateway (MIT mode, moteus CAN FD).
 add_subdirectory(can)
+
+# The gateway loop between the controller, the driver codecs and the model.
+add_subdirectory(loop)

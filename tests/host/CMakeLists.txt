@@ -43,6 +43,9 @@ hycol_add_test(test_reproducibility reproducibility test_reproducibility.cpp)
 # The gateway's driver codecs (firmware/can): golden vectors (label loop, #7).
 hycol_add_test(test_can loop test_can_codecs.cpp)
 target_link_libraries(test_can PRIVATE hycol_fw_can)
+# The gateway loop (firmware/loop) on a scripted board, with the bundled robot's model.
+hycol_add_test(test_gateway loop test_gateway.cpp)
+target_link_libraries(test_gateway PRIVATE hycol_fw_loop hycol_fw_models)
 hycol_add_test(test_joint_space joint_space test_surface_sampling.cpp test_surface_distance.cpp test_mlp.cpp
   test_conservative_offset.cpp test_fourier_model.cpp test_svm_model.cpp test_field_plots.cpp test_cli_train.cpp)
 

@@ -1,0 +1,153 @@
+/* The torque-safety gateway: one tick of the loop between the high-level
+ * controller (host link, hycol/loop/host_link.h) and the motor drivers on
+ * CAN (MIT mode or moteus, hycol/can/), with the hybrid collision model
+ * (hycol/model.h) adding τ_safety to every relayed command.
+ *
+ * Each tick (100 µs): read what every bus has (bounded), update joint states
+ * and the host command, check every timeout, extrapolate the state
+ * (q + v·age), evaluate the model, run the state machine, send each bus's
+ * next due motor command, the host state frames and telemetry when due, kick
+ * the watchdog. Configuration (hycol_gw_config) is constant; everything that
+ * changes is in hycol_gateway (model and data kept apart, as in the model
+ * library). No heap, no recursion, every loop bounded by a capacity.
+ *
+ * States (docs/can.md, "State machine"):
+ *   BOOT          tables checked (structure, CRC-32): WAIT_DRIVERS, else SAFE
+ *                 with HYCOL_GW_FAULT_TABLES latched (never re-armed).
+ *   WAIT_DRIVERS  every motor is commanded as in SAFE until each has answered
+ *                 within its reply timeout for rearm_ticks ticks; then ARMED
+ *                 on a host command with HYCOL_HOST_ARM and no latched fault.
+ *   ARMED         every motor command is the host's with τ_ff + τ_safety,
+ *                 clamped to the motor's torque limit. Any fault: SAFE.
+ *   SAFE          damping with the safety torque while a joint's state is
+ *                 valid (MIT kp 0, kd kd_safe; moteus position NaN, velocity
+ *                 0, kp and kd scales damping_fraction); a joint whose state
+ *                 is lost gets its protocol's stop (MIT exit motor mode,
+ *                 moteus stop). HYCOL_HOST_CLEAR_FAULTS clears the latched
+ *                 faults whose cause is gone; HYCOL_HOST_ARM re-arms once
+ *                 none is latched and every driver has answered for
+ *                 rearm_ticks ticks. */
+#ifndef HYCOL_LOOP_GATEWAY_H
+#define HYCOL_LOOP_GATEWAY_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "hycol/can/frame.h"
+#include "hycol/can/mit.h"
+#include "hycol/can/moteus.h"
+#include "hycol/loop/board.h"
+#include "hycol/loop/host_link.h"
+#include "hycol/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HYCOL_GW_MAX_MOTORS 12
+#define HYCOL_GW_MAX_BUSES 4
+#define HYCOL_GW_RX_PER_TICK 8 /* frames read per bus and tick: bounds the tick */
+
+typedef enum { HYCOL_GW_BOOT = 0, HYCOL_GW_WAIT_DRIVERS = 1, HYCOL_GW_ARMED = 2, HYCOL_GW_SAFE = 3 } hycol_gw_state;
+
+typedef enum { HYCOL_GW_MIT = 0, HYCOL_GW_MOTEUS = 1 } hycol_gw_protocol;
+
+/* Latched fault bits; counters per bit in hycol_gateway.fault_count. */
+enum {
+  HYCOL_GW_FAULT_TABLES = 1u << 0,        /* model tables failed their check at BOOT */
+  HYCOL_GW_FAULT_HOST_TIMEOUT = 1u << 1,  /* host command older than host_timeout_us */
+  HYCOL_GW_FAULT_HOST_INVALID = 1u << 2,  /* host frame malformed or out of range */
+  HYCOL_GW_FAULT_REPLY_TIMEOUT = 1u << 3, /* a driver's state older than reply_timeout_us */
+  HYCOL_GW_FAULT_REPLY_INVALID = 1u << 4, /* a driver reply malformed, non-finite or out of range */
+  HYCOL_GW_FAULT_DRIVER = 1u << 5,        /* a driver reports a fault */
+  HYCOL_GW_FAULT_MODEL = 1u << 6,         /* the model evaluation failed */
+  HYCOL_GW_FAULT_SEND = 1u << 7,          /* a bus refused a frame (queue full, bus error) */
+  HYCOL_GW_FAULT_RECEIVE = 1u << 8        /* a bus reported a receive error */
+};
+#define HYCOL_GW_FAULT_KINDS 9
+
+typedef struct {
+  uint8_t joint;    /* the model's q index */
+  uint8_t bus;      /* 0..bus_count-1, not the host bus */
+  uint8_t id;       /* MIT motor id / moteus servo id */
+  uint8_t protocol; /* hycol_gw_protocol */
+  hycol_mit_ranges mit; /* MIT: the motor model's ranges (motor side) */
+  float moteus_kp, moteus_kd; /* moteus: the drive's configured servo.pid_position kp (N·m/rev) and kd
+                                 (N·m·s/rev), motor side: the relayed scales are the host's gains over these */
+  float direction;   /* +1 or -1: joint = direction · motor / gear_ratio + zero_offset */
+  float zero_offset; /* rad */
+  float gear_ratio;  /* motor turns per joint turn, > 0 */
+  float torque_limit;   /* N·m at the joint, > 0 */
+  uint32_t period_us;   /* command period (hycol busplan) */
+} hycol_gw_motor;
+
+typedef struct {
+  uint8_t motor_count;
+  uint8_t bus_count; /* motor buses plus the host bus */
+  uint8_t host_bus;
+  uint8_t moteus_source; /* this gateway's moteus source id */
+  hycol_gw_motor motors[HYCOL_GW_MAX_MOTORS];
+  uint32_t host_command_id, host_state_id, telemetry_id;
+  uint32_t tick_us;            /* 100 */
+  uint32_t host_timeout_us;    /* host command freshness */
+  uint32_t reply_timeout_us;   /* driver state freshness */
+  uint32_t max_extrapolation_us; /* the extrapolation q + v·age stops growing past it */
+  uint32_t state_period_us;    /* host state frames */
+  uint32_t telemetry_period_us;
+  float kd_safe;          /* MIT SAFE damping, N·m·s/rad at the joint */
+  float damping_fraction; /* moteus SAFE kp and kd scale, 0..1 */
+  uint32_t rearm_ticks;
+} hycol_gw_config;
+
+typedef struct {
+  float q, v, tau;       /* joint side, last reply */
+  uint64_t time_us;      /* when it arrived */
+  bool seen;             /* at least one reply since boot */
+  uint32_t fresh_ticks;  /* consecutive ticks with a fresh state */
+} hycol_gw_joint_state;
+
+typedef struct {
+  hycol_gw_state state;
+  uint32_t latched;                          /* HYCOL_GW_FAULT_* */
+  uint32_t fault_count[HYCOL_GW_FAULT_KINDS]; /* by bit index */
+  uint32_t ticks;
+  uint32_t deadline_misses; /* ticks that started more than two periods after the previous: counted, not a
+                               fault (stale data trips the timeouts instead) */
+  uint32_t frames_sent, frames_received, frames_dropped;
+  uint64_t last_tick_us;
+  const hycol_gw_config* config;
+  const hycol_model_f32* model;
+  hycol_data_f32 data;
+  hycol_gw_joint_state joint[HYCOL_MAX_JOINTS];
+  hycol_host_joint_command command[HYCOL_MAX_JOINTS];
+  uint64_t command_time_us[HYCOL_MAX_JOINTS];
+  bool command_seen[HYCOL_MAX_JOINTS];
+  uint8_t command_sequence;
+  uint8_t pending_flags; /* host flags not yet acted on */
+  float q_hat[HYCOL_MAX_JOINTS], v_hat[HYCOL_MAX_JOINTS];
+  float tau_safety[HYCOL_MAX_JOINTS];
+  bool model_evaluated; /* this tick: every joint had been heard from and the model ran */
+  float tau_sent[HYCOL_MAX_JOINTS];   /* joint side, last command sent */
+  uint64_t next_send_us[HYCOL_GW_MAX_MOTORS];
+  uint8_t next_motor[HYCOL_GW_MAX_BUSES]; /* round robin per bus */
+  bool motor_mode[HYCOL_GW_MAX_MOTORS];  /* MIT: motor mode entered */
+  uint64_t next_state_us, next_telemetry_us;
+  uint8_t state_frame; /* which host state frame goes next */
+} hycol_gateway;
+
+/* Errors of hycol_gw_init (configuration refused; the gateway must not run). */
+#define HYCOL_GW_ERR_ARGUMENT (-1)
+#define HYCOL_GW_ERR_CONFIG (-2)
+
+/* Checks the configuration (counts, indices, ranges, a joint per motor, ids
+ * unique per bus) and resets `gw` to BOOT. */
+int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* config, const hycol_model_f32* model);
+
+/* One tick at board->now_us(). */
+void hycol_gw_tick(hycol_gateway* gw, const hycol_board* board);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HYCOL_LOOP_GATEWAY_H */

@@ -1,0 +1,78 @@
+/* The gateway's link to the high-level controller: 64-byte CAN FD frames on
+ * a bus of its own (docs/can.md, "Host link").
+ *
+ * All integers little-endian. Joint quantities are int16 counts of a fixed
+ * LSB, and the count -32768 (0x8000) means "no value": a command carrying it
+ * is invalid, as is a negative gain.
+ *
+ * Command, controller -> gateway (HYCOL_HOST_COMMAND_BYTES used of 64):
+ *   0  first joint index        1  sequence number (any; echoed in states)
+ *   2  flags (HYCOL_HOST_ARM, HYCOL_HOST_CLEAR_FAULTS)   3  joint count 1..6
+ *   4 + 10 k: joint first+k: q, v, kp, kd, tau_ff (int16 each)
+ * State, gateway -> controller:
+ *   0  first joint index        1  gateway state (hycol_gw_state)
+ *   2  joint count 1..6         3  last command sequence number
+ *   4..7 latched faults (HYCOL_GW_FAULT_* bits)
+ *   8 + 8 k: joint first+k: q, v, tau measured (int16), age of that state in
+ *   10 µs units (uint16, saturating)
+ * 12 joints take two frames each way. */
+#ifndef HYCOL_LOOP_HOST_LINK_H
+#define HYCOL_LOOP_HOST_LINK_H
+
+#include <stdint.h>
+
+#include "hycol/can/frame.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HYCOL_HOST_JOINTS_PER_FRAME 6
+#define HYCOL_HOST_ARM 0x01u
+#define HYCOL_HOST_CLEAR_FAULTS 0x02u
+#define HYCOL_HOST_NO_VALUE (-32768)
+
+/* LSBs: ±6.55 rad, ±65.5 rad/s, 0..655 N·m/rad, 0..6.55 N·m·s/rad, ±32.8 N·m. */
+#define HYCOL_HOST_Q_LSB 2e-4f
+#define HYCOL_HOST_V_LSB 2e-3f
+#define HYCOL_HOST_KP_LSB 2e-2f
+#define HYCOL_HOST_KD_LSB 2e-4f
+#define HYCOL_HOST_TAU_LSB 1e-3f
+
+typedef struct {
+  float q, v, kp, kd, tau; /* joint side: rad, rad/s, N·m/rad, N·m·s/rad, N·m */
+} hycol_host_joint_command;
+
+typedef struct {
+  uint8_t first, count, sequence, flags;
+  hycol_host_joint_command joint[HYCOL_HOST_JOINTS_PER_FRAME];
+} hycol_host_command;
+
+typedef struct {
+  float q, v, tau;
+  uint32_t age_us;
+} hycol_host_joint_state;
+
+typedef struct {
+  uint8_t first, count, state, sequence;
+  uint32_t faults;
+  hycol_host_joint_state joint[HYCOL_HOST_JOINTS_PER_FRAME];
+} hycol_host_state;
+
+/* HYCOL_CAN_OK, or HYCOL_CAN_ERR_LENGTH (not 64 bytes / not FD),
+ * HYCOL_CAN_ERR_RANGE (count 0 or > 6, first + count > joint_count, a value
+ * 0x8000, a negative gain). On error *out is untouched. */
+int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_count, hycol_host_command* out);
+/* For the controller side and the tests: values beyond the int16 range are
+ * refused (HYCOL_CAN_ERR_RANGE), non-finite ones too (HYCOL_CAN_ERR_NOT_FINITE). */
+int32_t hycol_host_encode_command(const hycol_host_command* command, uint32_t id, hycol_can_frame* out);
+/* Values are saturated to the int16 range (NaN: 0x8000): a state report
+ * never fails. */
+void hycol_host_encode_state(const hycol_host_state* state, uint32_t id, hycol_can_frame* out);
+int32_t hycol_host_decode_state(const hycol_can_frame* frame, hycol_host_state* out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* HYCOL_LOOP_HOST_LINK_H */

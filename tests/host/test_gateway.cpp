@@ -1,0 +1,469 @@
+// The gateway loop (firmware/loop) driven tick by tick on the host by a
+// scripted board: simulated MIT and moteus drivers answer every command, a
+// scripted controller streams commands, and the tests read every frame the
+// gateway sends. The state machine, relay math, clamping, timeouts,
+// extrapolation and fault handling are checked here; the end-to-end runs on
+// SocketCAN are #8's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <random>
+#include <vector>
+
+#include "hycol/loop/gateway.h"
+#include "hycol_model_hookquad.h"
+
+namespace {
+
+constexpr uint8_t kHostBus = 2;
+constexpr uint32_t kTick = 100;
+
+struct ScriptedBoard {
+  uint64_t now = 0;
+  std::deque<hycol_can_frame> rx[HYCOL_GW_MAX_BUSES];
+  std::vector<hycol_can_frame> tx[HYCOL_GW_MAX_BUSES];
+  bool refuse_sends = false;
+  bool fault_led = false;
+  int kicks = 0;
+  hycol_board board() {
+    hycol_board b;
+    b.context = this;
+    b.send = [](void* c, uint8_t bus, const hycol_can_frame* f) -> int32_t {
+      auto* s = static_cast<ScriptedBoard*>(c);
+      if (s->refuse_sends) return HYCOL_BOARD_BUSY;
+      s->tx[bus].push_back(*f);
+      return 0;
+    };
+    b.receive = [](void* c, uint8_t bus, hycol_can_frame* f) -> int32_t {
+      auto* s = static_cast<ScriptedBoard*>(c);
+      if (s->rx[bus].empty()) return 0;
+      *f = s->rx[bus].front();
+      s->rx[bus].pop_front();
+      return 1;
+    };
+    b.now_us = [](void* c) { return static_cast<ScriptedBoard*>(c)->now; };
+    b.watchdog_kick = [](void* c) { ++static_cast<ScriptedBoard*>(c)->kicks; };
+    b.fault_output = [](void* c, bool on) { static_cast<ScriptedBoard*>(c)->fault_led = on; };
+    return b;
+  }
+};
+
+uint32_t to_uint(float x, float lo, float hi, int bits) {
+  x = std::min(std::max(x, lo), hi);
+  return static_cast<uint32_t>((x - lo) * static_cast<float>((1 << bits) - 1) / (hi - lo));
+}
+float to_float(uint32_t n, float lo, float hi, int bits) {
+  return static_cast<float>(n) * (hi - lo) / static_cast<float>((1 << bits) - 1) + lo;
+}
+
+// What a mini-cheetah motor answers (6 bytes: id, p16, v12, t12).
+hycol_can_frame mit_reply(const hycol_mit_ranges& r, uint8_t id, float p, float v, float t) {
+  const uint32_t pi = to_uint(p, r.p_min, r.p_max, 16), vi = to_uint(v, r.v_min, r.v_max, 12),
+                 ti = to_uint(t, r.t_min, r.t_max, 12);
+  hycol_can_frame f{};
+  f.id = 0;
+  f.len = 6;
+  f.data[0] = id;
+  f.data[1] = static_cast<uint8_t>(pi >> 8);
+  f.data[2] = static_cast<uint8_t>(pi & 0xFF);
+  f.data[3] = static_cast<uint8_t>(vi >> 4);
+  f.data[4] = static_cast<uint8_t>(((vi & 0xF) << 4) | (ti >> 8));
+  f.data[5] = static_cast<uint8_t>(ti & 0xFF);
+  return f;
+}
+
+struct MitCommand {
+  float p, v, kp, kd, t;
+};
+MitCommand decode_mit_command(const hycol_mit_ranges& r, const hycol_can_frame& f) {
+  const uint8_t* d = f.data;
+  const uint32_t p = (uint32_t(d[0]) << 8) | d[1], v = (uint32_t(d[2]) << 4) | (d[3] >> 4),
+                 kp = (uint32_t(d[3] & 0xF) << 8) | d[4], kd = (uint32_t(d[5]) << 4) | (d[6] >> 4),
+                 t = (uint32_t(d[6] & 0xF) << 8) | d[7];
+  return {to_float(p, r.p_min, r.p_max, 16), to_float(v, r.v_min, r.v_max, 12), to_float(kp, 0, r.kp_max, 12),
+          to_float(kd, 0, r.kd_max, 12), to_float(t, r.t_min, r.t_max, 12)};
+}
+
+bool is_special(const hycol_can_frame& f, uint8_t last) {
+  if (f.len != 8) return false;
+  for (int k = 0; k < 7; ++k)
+    if (f.data[k] != 0xFF) return false;
+  return f.data[7] == last;
+}
+
+hycol_gw_config mit_config() {
+  hycol_gw_config c{};
+  c.motor_count = 12;
+  c.bus_count = 3;
+  c.host_bus = kHostBus;
+  c.moteus_source = 0;
+  for (uint8_t m = 0; m < 12; ++m) {
+    hycol_gw_motor& mo = c.motors[m];
+    mo.joint = m;
+    mo.bus = m < 6 ? 0 : 1;
+    mo.id = static_cast<uint8_t>(1 + m % 6);
+    mo.protocol = HYCOL_GW_MIT;
+    mo.mit = hycol_mit_ranges_mini_cheetah;
+    mo.direction = (m % 2) ? -1.0f : 1.0f;
+    mo.zero_offset = 0.0f;
+    mo.gear_ratio = 1.0f;
+    mo.torque_limit = 5.0f;
+    mo.period_us = 200;
+  }
+  c.host_command_id = 0x100;
+  c.host_state_id = 0x110;
+  c.telemetry_id = 0x120;
+  c.tick_us = kTick;
+  c.host_timeout_us = 5000;
+  c.reply_timeout_us = 2000;
+  c.max_extrapolation_us = 1000;
+  c.state_period_us = 1000;
+  c.telemetry_period_us = 10000;
+  c.kd_safe = 0.5f;
+  c.damping_fraction = 0.3f;
+  c.rearm_ticks = 10;
+  return c;
+}
+
+// The world around the gateway: drivers at configured joint positions that
+// answer every command, and a controller streaming a command every tick.
+struct World {
+  hycol_gw_config config = mit_config();
+  hycol_gateway gw{};
+  ScriptedBoard board;
+  hycol_board b = board.board();
+  float q[12] = {};               // joint positions the drivers report
+  bool mute[12] = {};             // drivers that stopped answering
+  hycol_host_joint_command host[12] = {};
+  bool host_streaming = true;
+  uint8_t host_flags = 0;
+  std::vector<hycol_can_frame> last_sent[HYCOL_GW_MAX_BUSES];
+
+  World() = default;
+  World(const World&) = delete;  // the board's context points into this object
+  World& operator=(const World&) = delete;
+  int32_t init(const hycol_model_f32* model = &hycol_hookquad_f32) { return hycol_gw_init(&gw, &config, model); }
+
+  const hycol_gw_motor* motor_for(uint8_t bus, uint8_t id) const {
+    for (uint32_t m = 0; m < config.motor_count; ++m)
+      if (config.motors[m].bus == bus && config.motors[m].id == id) return &config.motors[m];
+    return nullptr;
+  }
+
+  void stream_host() {
+    for (uint8_t first = 0; first < 12; first += 6) {
+      hycol_host_command c{};
+      c.first = first;
+      c.count = 6;
+      c.sequence = 7;
+      c.flags = host_flags;
+      for (int k = 0; k < 6; ++k) c.joint[k] = host[first + k];
+      hycol_can_frame f;
+      ASSERT_EQ(hycol_host_encode_command(&c, config.host_command_id, &f), HYCOL_CAN_OK);
+      board.rx[kHostBus].push_back(f);
+    }
+  }
+
+  // One tick; the drivers answer what was sent during it (they arrive next tick).
+  void tick() {
+    if (host_streaming) stream_host();
+    for (auto& t : board.tx) t.clear();
+    hycol_gw_tick(&gw, &b);
+    for (uint8_t bus = 0; bus < 2; ++bus) {
+      last_sent[bus] = board.tx[bus];
+      for (const hycol_can_frame& f : board.tx[bus]) {
+        const uint8_t id = static_cast<uint8_t>(f.id);
+        const hycol_gw_motor* mo = motor_for(bus, id);
+        ASSERT_NE(mo, nullptr) << "a frame to no motor: id " << f.id;
+        if (mute[mo->joint]) continue;
+        // The motor side: joint = direction · motor.
+        board.rx[bus].push_back(mit_reply(mo->mit, mo->id, mo->direction * q[mo->joint], 0.0f, 0.0f));
+      }
+    }
+    board.now += kTick;
+  }
+  void run(int ticks) {
+    for (int k = 0; k < ticks; ++k) tick();
+  }
+};
+
+// A standing pose of the bundled robot: far from every collision.
+void standing(World& w) {
+  for (float& v : w.q) v = 0.0f;
+}
+
+TEST(Gateway, InitRefusesContradictoryConfigurations) {
+  World w;
+  EXPECT_EQ(w.init(), 0);
+  auto refused = [](auto edit) {
+    World v;
+    edit(v.config);
+    return v.init() == HYCOL_GW_ERR_CONFIG;
+  };
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[3].joint = 2; }));        // a joint twice
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[1].id = c.motors[0].id; })); // an id twice on a bus
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].bus = kHostBus; }));   // a motor on the host bus
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].direction = 0.5f; }));
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].gear_ratio = 0.0f; }));
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].torque_limit = NAN; }));
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].period_us = 50; }));   // faster than the tick
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motor_count = 11; }));            // the model has 12 joints
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.damping_fraction = 1.5f; }));
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.rearm_ticks = 0; }));
+  EXPECT_EQ(hycol_gw_init(nullptr, &w.config, &hycol_hookquad_f32), HYCOL_GW_ERR_ARGUMENT);
+}
+
+TEST(Gateway, BootsWaitsForEveryDriverAndArmsOnlyOnRequest) {
+  World w;
+  ASSERT_EQ(w.init(), 0);
+  standing(w);
+  w.tick();
+  EXPECT_EQ(w.gw.state, HYCOL_GW_WAIT_DRIVERS);
+  // Before any reply every motor gets its stop (which also polls it).
+  EXPECT_TRUE(is_special(w.last_sent[0][0], HYCOL_MIT_EXIT_MOTOR_MODE));
+  w.run(40);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_WAIT_DRIVERS) << "no ARM request: stays waiting";
+  EXPECT_TRUE(w.board.fault_led);
+  w.host_flags = HYCOL_HOST_ARM;
+  w.run(2);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_ARMED);
+  EXPECT_FALSE(w.board.fault_led);
+  EXPECT_EQ(w.gw.latched, 0u);
+  EXPECT_GT(w.board.kicks, 40);
+}
+
+TEST(Gateway, ArmingNeedsEveryDriverFreshForRearmTicks) {
+  World w;
+  ASSERT_EQ(w.init(), 0);
+  w.mute[7] = true;
+  w.host_flags = HYCOL_HOST_ARM;
+  w.run(60);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_WAIT_DRIVERS) << "joint 7 never answered";
+  w.mute[7] = false;
+  w.run(3);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_WAIT_DRIVERS) << "answering for fewer than rearm_ticks";
+  w.run(30);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_ARMED);
+}
+
+void arm(World& w) {
+  ASSERT_EQ(w.init(), 0);
+  w.host_flags = HYCOL_HOST_ARM;
+  w.run(40);
+  w.host_flags = 0;
+  ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
+}
+
+TEST(Gateway, ArmedRelaysTheHostCommandPlusTheSafetyTorqueClamped) {
+  World w;
+  arm(w);
+  for (int j = 0; j < 12; ++j) w.host[j] = {0.1f * static_cast<float>(j % 3), 0.5f, 20.0f, 0.3f, 1.25f};
+  w.host[4].tau = 30.0f;  // beyond the 5 N·m limit
+  w.run(20);
+  ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
+  int seen = 0;
+  for (uint8_t bus = 0; bus < 2; ++bus)
+    for (const hycol_can_frame& f : w.last_sent[bus]) {
+      const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
+      ASSERT_NE(mo, nullptr);
+      if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE)) continue;
+      const MitCommand c = decode_mit_command(mo->mit, f);
+      const int j = mo->joint;
+      const float d = mo->direction;
+      const float step_p = 25.0f / 65535.0f, step_v = 130.0f / 4095.0f, step_t = 36.0f / 4095.0f;
+      EXPECT_NEAR(c.p, d * w.host[j].q, 1.01f * step_p) << j;
+      EXPECT_NEAR(c.v, d * w.host[j].v, 1.01f * step_v) << j;
+      EXPECT_NEAR(c.kp, 20.0f, 500.0f / 4095.0f) << j;
+      EXPECT_NEAR(c.kd, 0.3f, 5.0f / 4095.0f) << j;
+      const float expected = std::min(5.0f, std::max(-5.0f, w.host[j].tau + w.gw.tau_safety[j]));
+      EXPECT_NEAR(c.t, d * expected, 1.01f * step_t) << j;
+      EXPECT_LE(std::abs(c.t), 5.0f + step_t) << j;
+      ++seen;
+    }
+  EXPECT_GT(seen, 0);
+}
+
+TEST(Gateway, SafetyTorquePushesCrossedLegsApart) {
+  // The left legs crossed (the demo's pose): the model's torque must reach the frames.
+  World w;
+  arm(w);
+  const float crossed[12] = {0, 1.2f, -1.0f, 0, 0, 0, 0, -1.3f, 1.9f, 0, 0, 0};
+  for (int j = 0; j < 12; ++j) {
+    w.q[j] = crossed[j];
+    w.host[j] = {crossed[j], 0, 10.0f, 0.1f, 0};
+  }
+  w.run(10);
+  float largest = 0;
+  for (int j = 0; j < 12; ++j) largest = std::max(largest, std::abs(w.gw.tau_safety[j]));
+  EXPECT_GT(largest, 0.1f) << "no safety torque with the legs crossed";
+  EXPECT_TRUE(w.gw.model_evaluated);
+}
+
+TEST(Gateway, HostTimeoutGoesSafeWithDampingAndSafetyTorque) {
+  World w;
+  arm(w);
+  w.host_streaming = false;
+  w.run(int(w.config.host_timeout_us / kTick) + 2);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
+  EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_HOST_TIMEOUT, 0u);
+  EXPECT_EQ(w.gw.fault_count[1], 1u);
+  EXPECT_TRUE(w.board.fault_led);
+  w.run(10);
+  int damping = 0;
+  for (uint8_t bus = 0; bus < 2; ++bus)
+    for (const hycol_can_frame& f : w.last_sent[bus]) {
+      const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
+      ASSERT_FALSE(is_special(f, HYCOL_MIT_EXIT_MOTOR_MODE)) << "states are valid: damping, not stop";
+      const MitCommand c = decode_mit_command(mo->mit, f);
+      EXPECT_NEAR(c.kp, 0.0f, 1e-6f);
+      EXPECT_NEAR(c.kd, 0.5f, 5.0f / 4095.0f);
+      EXPECT_NEAR(c.t, mo->direction * w.gw.tau_safety[mo->joint], 36.0f / 4095.0f);
+      ++damping;
+    }
+  EXPECT_GT(damping, 0);
+}
+
+TEST(Gateway, LostDriverGetsItsStopTheOthersDamp) {
+  World w;
+  arm(w);
+  w.mute[3] = true;
+  w.run(int(w.config.reply_timeout_us / kTick) + 3);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
+  EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_REPLY_TIMEOUT, 0u);
+  bool stopped = false, damped = false;
+  for (int k = 0; k < 10; ++k) {
+    w.tick();
+    for (const hycol_can_frame& f : w.last_sent[0]) {
+      const hycol_gw_motor* mo = w.motor_for(0, static_cast<uint8_t>(f.id));
+      ASSERT_NE(mo, nullptr);
+      if (mo->joint == 3) stopped |= is_special(f, HYCOL_MIT_EXIT_MOTOR_MODE);
+      else damped |= !is_special(f, HYCOL_MIT_EXIT_MOTOR_MODE);
+    }
+  }
+  EXPECT_TRUE(stopped);
+  EXPECT_TRUE(damped);
+}
+
+TEST(Gateway, RearmNeedsClearedFaultsAndAnArmRequest) {
+  World w;
+  arm(w);
+  w.host_streaming = false;
+  w.run(60);
+  ASSERT_EQ(w.gw.state, HYCOL_GW_SAFE);
+  w.host_streaming = true;
+  w.host_flags = HYCOL_HOST_ARM;
+  w.run(20);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE) << "a latched fault blocks re-arming";
+  w.host_flags = HYCOL_HOST_CLEAR_FAULTS;
+  w.run(2);
+  EXPECT_EQ(w.gw.latched, 0u);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE) << "clearing is not arming";
+  w.host_flags = HYCOL_HOST_ARM;
+  w.run(2);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_ARMED);
+}
+
+TEST(Gateway, BadTablesNeverArm) {
+  static hycol_model_f32 broken;
+  broken = hycol_hookquad_f32;
+  broken.capsule_gains.d0 += 0.001f;  // the CRC no longer matches
+  World w;
+  ASSERT_EQ(w.init(&broken), 0);
+  w.host_flags = HYCOL_HOST_ARM | HYCOL_HOST_CLEAR_FAULTS;
+  w.run(50);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
+  EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_TABLES, 0u);
+}
+
+TEST(Gateway, MalformedHostFramesAreFaultsAndNothingNonFiniteOrBeyondLimitsIsSent) {
+  World w;
+  arm(w);
+  std::mt19937 rng(3);
+  for (int k = 0; k < 300; ++k) {
+    hycol_can_frame f{};
+    f.id = w.config.host_command_id;
+    f.len = (k % 7 == 0) ? 32 : 64;
+    f.flags = HYCOL_CAN_FD;
+    for (auto& byte : f.data) byte = static_cast<uint8_t>(rng());
+    f.data[0] = static_cast<uint8_t>(rng() % 8);
+    f.data[3] = static_cast<uint8_t>(rng() % 8);
+    w.board.rx[kHostBus].push_back(f);
+    // Garbage from the motor buses too: unknown ids and broken replies.
+    hycol_can_frame g{};
+    g.id = rng() & 0x7FF;
+    g.len = static_cast<uint8_t>(rng() % 9);
+    for (auto& byte : g.data) byte = static_cast<uint8_t>(rng());
+    w.board.rx[k % 2].push_back(g);
+    w.host_flags = (k % 50 == 0) ? (HYCOL_HOST_CLEAR_FAULTS | HYCOL_HOST_ARM) : 0;
+    w.tick();
+    for (uint8_t bus = 0; bus < 2; ++bus)
+      for (const hycol_can_frame& s : w.last_sent[bus]) {
+        if (is_special(s, 0xFC) || is_special(s, 0xFD)) continue;
+        const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(s.id));
+        ASSERT_NE(mo, nullptr);
+        const MitCommand c = decode_mit_command(mo->mit, s);
+        ASSERT_TRUE(std::isfinite(c.t));
+        ASSERT_LE(std::abs(c.t), mo->torque_limit + 36.0f / 4095.0f);
+      }
+  }
+  EXPECT_GT(w.gw.fault_count[2], 0u) << "host-invalid counted";
+  EXPECT_GT(w.gw.frames_received, 600u);
+}
+
+TEST(Gateway, ExtrapolatesTheStateByItsVelocity) {
+  World w;
+  arm(w);
+  // A reply with velocity 2 rad/s on joint 0, then 500 µs without one.
+  w.mute[0] = true;
+  w.board.rx[0].push_back(mit_reply(w.config.motors[0].mit, w.config.motors[0].id, 0.3f, 2.0f, 0.0f));
+  w.tick();  // reply arrives at t0
+  const float q0 = w.gw.joint[0].q, v0 = w.gw.joint[0].v;
+  const uint64_t t0 = w.gw.joint[0].time_us;
+  w.run(5);
+  const float age = static_cast<float>(w.board.now - kTick - t0) * 1e-6f;
+  EXPECT_NEAR(w.gw.q_hat[0], q0 + v0 * age, 1e-5f);
+  EXPECT_NEAR(v0, 2.0f, 130.0f / 4095.0f);
+}
+
+TEST(Gateway, HostStateAndTelemetryFrames) {
+  World w;
+  arm(w);
+  w.board.tx[kHostBus].clear();
+  std::vector<hycol_can_frame> host;
+  for (int k = 0; k < 120; ++k) {
+    w.tick();
+    for (const auto& f : w.board.tx[kHostBus]) host.push_back(f);
+  }
+  int states = 0, telemetry = 0;
+  for (const auto& f : host) {
+    if (f.id == w.config.host_state_id) {
+      hycol_host_state s;
+      ASSERT_EQ(hycol_host_decode_state(&f, &s), HYCOL_CAN_OK);
+      EXPECT_EQ(s.state, HYCOL_GW_ARMED);
+      EXPECT_EQ(s.count, 6);
+      EXPECT_LT(s.joint[0].age_us, 1000u);
+      ++states;
+    } else if (f.id == w.config.telemetry_id) {
+      EXPECT_EQ(f.data[0], HYCOL_GW_ARMED);
+      EXPECT_NE(f.data[18], 0xFF) << "smallest capsule distance reported";
+      ++telemetry;
+    }
+  }
+  // 12 ms: a state frame every 500 µs (two per 1 ms period), telemetry every 10 ms.
+  EXPECT_NEAR(states, 24, 2);
+  EXPECT_NEAR(telemetry, 1, 1);
+}
+
+TEST(Gateway, RefusedSendsAreCountedFaults) {
+  World w;
+  arm(w);
+  w.board.refuse_sends = true;
+  w.run(3);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
+  EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_SEND, 0u);
+  EXPECT_GT(w.gw.frames_dropped, 0u);
+}
+
+}  // namespace
