@@ -467,3 +467,92 @@ TEST(Gateway, RefusedSendsAreCountedFaults) {
 }
 
 }  // namespace
+
+namespace {
+
+// moteus drivers on bus 1 (CAN FD): what a servo answers to a query
+// (mode, position, velocity, torque as int16; voltage, temperature, fault as int8).
+hycol_can_frame moteus_reply(uint8_t servo, float position_rev, float velocity_rev_s, float torque, uint8_t fault) {
+  hycol_can_frame f{};
+  f.id = static_cast<uint32_t>(servo) << 8;  // source servo, destination 0
+  f.flags = HYCOL_CAN_FD | HYCOL_CAN_BRS | HYCOL_CAN_EXTENDED;
+  const int16_t v[4] = {10, static_cast<int16_t>(std::lround(position_rev / 1e-4f)),
+                        static_cast<int16_t>(std::lround(velocity_rev_s / 2.5e-4f)),
+                        static_cast<int16_t>(std::lround(torque / 0.01f))};
+  uint8_t* d = f.data;
+  d[0] = 0x24;
+  d[1] = 0x04;
+  d[2] = 0x00;
+  for (int k = 0; k < 4; ++k) {
+    d[3 + 2 * k] = static_cast<uint8_t>(static_cast<uint16_t>(v[k]) & 0xFF);
+    d[4 + 2 * k] = static_cast<uint8_t>(static_cast<uint16_t>(v[k]) >> 8);
+  }
+  d[11] = 0x23;
+  d[12] = 0x0d;
+  d[13] = 24;  // 12 V
+  d[14] = 30;  // °C
+  d[15] = fault;
+  f.len = 16;
+  return f;
+}
+
+TEST(Gateway, MoteusSafeHoldsThePositionWithDampingScalesAndRelaysWhenArmed) {
+  World w;
+  for (uint8_t m = 6; m < 12; ++m) {
+    hycol_gw_motor& mo = w.config.motors[m];
+    mo.protocol = HYCOL_GW_MOTEUS;
+    mo.moteus_kp = 4.0f * 6.2831853f;  // the drive's kp: 4 N·m/rad, in N·m/rev
+    mo.moteus_kd = 0.2f * 6.2831853f;
+    mo.direction = 1.0f;
+  }
+  ASSERT_EQ(w.init(), 0);
+  // The world's tick answers MIT frames only; answer moteus ones here.
+  auto tick = [&](uint8_t fault) {
+    w.tick();
+    w.board.rx[1].clear();  // drop the MIT-style answers the World made up for bus 1
+    for (const hycol_can_frame& f : w.last_sent[1]) {
+      const uint8_t servo = static_cast<uint8_t>(f.id & 0x7F);
+      ASSERT_NE(f.id & 0x8000u, 0u) << "every moteus command asks for a reply";
+      ASSERT_TRUE(f.flags & HYCOL_CAN_FD);
+      w.board.rx[1].push_back(moteus_reply(servo, 0.01f, 0.0f, 0.0f, fault));
+    }
+  };
+  for (int k = 0; k < 30; ++k) tick(0);
+  ASSERT_EQ(w.gw.state, HYCOL_GW_WAIT_DRIVERS);
+  EXPECT_NEAR(w.gw.joint[6].q, 0.01f * 6.2831853f, 1e-4f);
+  // Waiting is SAFE's damping: position NaN (int32 0x80000000), kp and kd scale 0.3.
+  bool checked = false;
+  for (const hycol_can_frame& f : w.last_sent[1]) {
+    const uint8_t* d = f.data;
+    ASSERT_EQ(d[0], 0x01);  // write int8 x1: mode
+    ASSERT_EQ(d[2], 10);    // position mode
+    ASSERT_EQ(d[3], 0x0a);  // write int32 x2 from 0x020: position, velocity
+    ASSERT_EQ(d[4], 0x20);
+    EXPECT_EQ(d[5] | (d[6] << 8) | (d[7] << 16) | (uint32_t(d[8]) << 24), 0x80000000u) << "position NaN";
+    ASSERT_EQ(d[13], 0x07);  // write int16 x3 from 0x022: feed-forward, kp scale, kd scale
+    ASSERT_EQ(d[14], 0x22);
+    const int kp = int16_t(d[17] | (d[18] << 8)), kd = int16_t(d[19] | (d[20] << 8));
+    EXPECT_NEAR(kp, 0.3 * 32767, 1.0);
+    EXPECT_NEAR(kd, 0.3 * 32767, 1.0);
+    checked = true;
+  }
+  EXPECT_TRUE(checked);
+  // Armed: the host's kp 2 N·m/rad over the drive's 4 is a scale of 0.5.
+  for (int j = 0; j < 12; ++j) w.host[j] = {0.0f, 0.0f, 2.0f, 0.05f, 0.0f};
+  w.host_flags = HYCOL_HOST_ARM;
+  for (int k = 0; k < 3; ++k) tick(0);
+  ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
+  for (const hycol_can_frame& f : w.last_sent[1]) {
+    const uint8_t* d = f.data;
+    const int kp = int16_t(d[17] | (d[18] << 8)), kd = int16_t(d[19] | (d[20] << 8));
+    EXPECT_NEAR(kp, 0.5 * 32767, 1.0);
+    EXPECT_NEAR(kd, 0.25 * 32767, 1.0);
+  }
+  // A servo reporting a fault trips the gateway.
+  tick(33);
+  tick(33);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
+  EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_DRIVER, 0u);
+}
+
+}  // namespace
