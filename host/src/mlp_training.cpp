@@ -173,8 +173,14 @@ Mlp train_mlp(const std::vector<int>& layers, const DistanceSet& train, const Di
     const DistanceSet& judge = validation.size() > 0 ? validation : train;
     rr.validation_rmse = rmse(net, judge, threads);
     rr.validation_lost_pct = lost_at_zero_false_negatives_pct(net, judge, threads);
-    const bool better = !have_best || rr.validation_lost_pct < r.validation_lost_pct ||
-                        (rr.validation_lost_pct == r.validation_lost_pct && rr.validation_rmse < r.validation_rmse);
+    // Each loss is judged by what it is for: the cutoff loss (the safety
+    // use) by the range it loses, plain least squares by its RMSE.
+    const bool by_lost = o.cutoff > 0;
+    const double key = by_lost ? rr.validation_lost_pct : rr.validation_rmse;
+    const double best_key = by_lost ? r.validation_lost_pct : r.validation_rmse;
+    const double tie = by_lost ? rr.validation_rmse : rr.validation_lost_pct;
+    const double best_tie = by_lost ? r.validation_rmse : r.validation_lost_pct;
+    const bool better = !have_best || key < best_key || (key == best_key && tie < best_tie);
     if (better) {
       have_best = true;
       best = net;

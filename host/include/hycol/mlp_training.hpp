@@ -4,9 +4,10 @@
 //
 // The residual rows are split over the threads and the normal equations are
 // summed in a fixed order, so the network is the same bits for any thread
-// count and on any machine. Of the restarts, the network that loses the
-// least validation range at zero validation false negatives is kept (the
-// quantity the safety layer is judged by; ties: the lower validation RMSE).
+// count and on any machine. Of the restarts, the one kept is judged on the
+// validation set by what its loss is for: with the cutoff loss (the safety
+// use, the default) the least range lost at zero validation false
+// negatives, with plain least squares (cutoff 0) the lowest RMSE.
 #pragma once
 
 #include <cstdint>
@@ -22,7 +23,7 @@ namespace hycol {
 struct MlpTrainingOptions {
   std::uint64_t seed = 1;
   int max_iterations = 200;
-  int restarts = 4;                 // independent starts; the best on validation wins (docs/joint-space.md)
+  int restarts = 8;                 // independent starts; the best on validation wins (docs/joint-space.md §10)
   unsigned threads = 0;             // 0: every core
   std::size_t max_train = 0;        // use the first max_train rows (0: all)
   double function_tolerance = 1e-9;
