@@ -8,6 +8,7 @@ add_library(hycol_host
   src/mesh_loader.cpp
   src/urdf_loader.cpp
   src/robot_config.cpp
+  src/can_config.cpp
   src/collision_scene.cpp
   src/bodies.cpp
   src/capsule_distance.cpp
@@ -36,12 +37,18 @@ add_library(hycol_host
 target_include_directories(hycol_host PUBLIC include)
 # The firmware's capacities and formats (hycol/model.h) for `hycol generate`: headers only.
 target_include_directories(hycol_host PRIVATE ${PROJECT_SOURCE_DIR}/firmware/include)
+# The gateway's capacities and host link layout (hycol/loop/gateway.h,
+# host_link.h) for the bus plan of `hycol busplan`: headers only.
+target_include_directories(hycol_host PRIVATE ${PROJECT_SOURCE_DIR}/firmware/loop/include)
 # zlib's crc32 for the generated tables' CRC-32 (zlib1g-dev, a dependency of libpng-dev).
 find_package(ZLIB REQUIRED)
 target_link_libraries(hycol_host
   PUBLIC Eigen3::Eigen fcl Threads::Threads nlohmann_json::nlohmann_json hycol_sanitizers
   PRIVATE hycol_warnings NLopt::nlopt Qhull::qhull_r assimp::assimp yaml-cpp PkgConfig::URDFDOM PkgConfig::TINYXML
-    nanoflann::nanoflann PkgConfig::FFTW3 hycol_libsvm PNG::PNG ZLIB::ZLIB)
+    nanoflann::nanoflann PkgConfig::FFTW3 hycol_libsvm PNG::PNG ZLIB::ZLIB
+    # The gateway's CAN codecs (firmware/can): the MIT ranges and the moteus
+    # command layout of `hycol busplan` come from them.
+    hycol_fw_can)
 target_compile_definitions(hycol_host PUBLIC HYCOL_VERSION="${PROJECT_VERSION}")
 # Same bits on every machine (hycol/det_math.hpp): no fused multiply-add
 # contraction, whatever the compiler's default for the target.
@@ -58,7 +65,8 @@ add_executable(hycol
   tools/hycol/cmd_sample.cpp
   tools/hycol/cmd_train.cpp
   tools/hycol/cmd_mirror.cpp
-  tools/hycol/cmd_generate.cpp)
+  tools/hycol/cmd_generate.cpp
+  tools/hycol/cmd_busplan.cpp)
 target_link_libraries(hycol PRIVATE hycol_host hycol_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 include(HycolGenerated)

@@ -68,46 +68,9 @@ class Reader {
   // A number, or pi written as "pi", "-pi", "2*pi", "pi/2", "-3*pi/4".
   double number(const YAML::Node& node, const std::string& key) const {
     if (!node.IsScalar()) fail(node, key, "expected a number");
-    const std::string text = node.Scalar();
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(text, &used);
-      if (used == text.size() && std::isfinite(v)) return v;
-    } catch (const std::exception&) {
-    }
-    std::string t;
-    for (char c : text)
-      if (c != ' ') t += c;
-    double sign = 1;
-    if (!t.empty() && (t[0] == '-' || t[0] == '+')) {
-      sign = t[0] == '-' ? -1 : 1;
-      t.erase(0, 1);
-    }
-    double factor = 1, divisor = 1;
-    const auto pi = t.find("pi");
-    if (pi != std::string::npos) {
-      const std::string before = t.substr(0, pi), after = t.substr(pi + 2);
-      bool ok = true;
-      auto parse = [&](const std::string& s, double& out) {
-        try {
-          std::size_t used = 0;
-          out = std::stod(s, &used);
-          ok = ok && used == s.size() && out > 0;
-        } catch (const std::exception&) {
-          ok = false;
-        }
-      };
-      if (!before.empty()) {
-        if (before.back() != '*') ok = false;
-        else parse(before.substr(0, before.size() - 1), factor);
-      }
-      if (!after.empty()) {
-        if (after[0] != '/') ok = false;
-        else parse(after.substr(1), divisor);
-      }
-      if (ok) return sign * factor * M_PI / divisor;
-    }
-    fail(node, key, "expected a number or a multiple of pi, got '" + text + "'");
+    const std::optional<double> v = parse_config_number(node.Scalar());
+    if (!v) fail(node, key, "expected a number or a multiple of pi, got '" + node.Scalar() + "'");
+    return *v;
   }
 
   Eigen::Vector3d vector3(const YAML::Node& node, const std::string& key) const {
@@ -203,6 +166,48 @@ class Reader {
 
 }  // namespace
 
+std::optional<double> parse_config_number(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  std::string t;
+  for (char c : text)
+    if (c != ' ') t += c;
+  double sign = 1;
+  if (!t.empty() && (t[0] == '-' || t[0] == '+')) {
+    sign = t[0] == '-' ? -1 : 1;
+    t.erase(0, 1);
+  }
+  double factor = 1, divisor = 1;
+  const auto pi = t.find("pi");
+  if (pi != std::string::npos) {
+    const std::string before = t.substr(0, pi), after = t.substr(pi + 2);
+    bool ok = true;
+    auto parse = [&](const std::string& s, double& out) {
+      try {
+        std::size_t used = 0;
+        out = std::stod(s, &used);
+        ok = ok && used == s.size() && out > 0;
+      } catch (const std::exception&) {
+        ok = false;
+      }
+    };
+    if (!before.empty()) {
+      if (before.back() != '*') ok = false;
+      else parse(before.substr(0, before.size() - 1), factor);
+    }
+    if (!after.empty()) {
+      if (after[0] != '/') ok = false;
+      else parse(after.substr(1), divisor);
+    }
+    if (ok) return sign * factor * M_PI / divisor;
+  }
+  return std::nullopt;
+}
+
 RobotConfig load_robot_config(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError(path + ": robot config not found");
@@ -218,7 +223,7 @@ RobotConfig load_robot_config(const std::string& path) {
   if (!root.IsMap()) throw InputError(path + ": expected a mapping at the top level");
   try {
     r.check_keys(root, "", {"name", "urdf", "srdf", "package_paths", "joints", "sampling_range", "ignore_pairs",
-                            "capsules", "reference_capsules", "joint_space", "models", "safety"});
+                            "capsules", "reference_capsules", "joint_space", "models", "safety", "can"});
     if (root["name"]) config.name = r.string(root["name"], "name");
     if (!root["urdf"]) r.fail(root, "urdf", "required key is missing");
     config.urdf = r.string(root["urdf"], "urdf");
@@ -280,6 +285,7 @@ RobotConfig load_robot_config(const std::string& path) {
       config.models_line = r.line(models);
     }
     if (const YAML::Node safety = root["safety"]) config.safety = r.safety(safety);
+    if (const YAML::Node can = root["can"]) config.can = parse_can_config(can, path);
     if (const YAML::Node ip = root["ignore_pairs"]) {
       if (!ip.IsSequence()) r.fail(ip, "ignore_pairs", "expected a list of [link, link] pairs");
       for (const auto& pair : ip) {
@@ -362,6 +368,7 @@ Robot load_robot(const std::string& path, const LoadOptions& options) {
     if (j < 0 || !model.joints[static_cast<std::size_t>(j)].actuated())
       throw InputError(path + ":" + std::to_string(line) + ": safety.torque_limit." + name + ": not an actuated joint");
   }
+  if (robot.config.can) check_can_joints(*robot.config.can, model);
   for (const auto* table : {&robot.config.capsules, &robot.config.reference_capsules}) {
     for (const auto& [link, pinned] : *table) {
       const std::string key = table == &robot.config.capsules ? "capsules." : "reference_capsules.";

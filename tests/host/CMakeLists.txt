@@ -43,6 +43,8 @@ hycol_add_test(test_reproducibility reproducibility test_reproducibility.cpp)
 # The gateway's driver codecs (firmware/can): golden vectors (label loop, #7).
 hycol_add_test(test_can loop test_can_codecs.cpp)
 target_link_libraries(test_can PRIVATE hycol_fw_can)
+# The can: section and `hycol busplan`: frame bits, bus plans, refusals (label loop, #7).
+hycol_add_test(test_busplan loop test_busplan.cpp)
 # The gateway loop (firmware/loop) on a scripted board, with the bundled robot's model.
 hycol_add_test(test_gateway loop test_gateway.cpp)
 target_link_libraries(test_gateway PRIVATE hycol_fw_loop hycol_fw_models)

@@ -247,7 +247,8 @@ TEST(CliGenerate, ModelFileTimingsDoNotChangeTheTables) {
   ASSERT_EQ(run_cli({"generate", robot + "/robot.yaml", "-o", a}).exit_code, 0);
   const std::string model = robot + "/models/FL_UPPER_LEG+base_link.json";
   nlohmann::json j = nlohmann::json::parse(hycol::test::read_file(model));
-  j["train_seconds"] = j["train_seconds"].get<double>() + 12.5;
+  // Model files hold no run facts now (older ones did): adding them must not matter.
+  j["train_seconds"] = 12.5;
   j["evaluation_ns"] = 1.0;
   hycol::test::write_file(model, j.dump(2));
   ASSERT_EQ(run_cli({"generate", robot + "/robot.yaml", "-o", b}).exit_code, 0);

@@ -336,8 +336,7 @@ static int32_t encode_moteus(hycol_gateway* gw, uint32_t m, const joint_command*
     mc.kd_scale = clampf(jc->kd / (g * g) * TWO_PI / mo->moteus_kd, 0.0f, 1.0f);
   }
   mc.watchdog_timeout = (float)c->reply_timeout_us * 4e-6f;
-  static const hycol_moteus_position_format kFormat = {HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT16,
-                                                      HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16};
+  static const hycol_moteus_position_format kFormat = HYCOL_GW_MOTEUS_FORMAT;
   return hycol_moteus_encode_position(&addr, &mc, &kFormat, true, f);
 }
 

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "hycol/can_config.hpp"
 #include "hycol/capsule.hpp"
 #include "hycol/model.hpp"
 #include "hycol/resource_resolver.hpp"
@@ -66,9 +67,17 @@ struct RobotConfig {
     int line = 0;                               // of `safety` (0: absent)
   };
   Safety safety;
+  // `can:` (docs/can.md): the gateway's buses and motor drivers, inline or in
+  // the file it names (relative to this file). Absent: no CAN section.
+  std::optional<CanConfig> can;
 };
 
 RobotConfig load_robot_config(const std::string& path);
+
+// A number of the config: a decimal, or a multiple of pi written as "pi",
+// "-pi", "2*pi", "pi/2", "-3*pi/4"; nullopt for anything else or a
+// non-finite value.
+std::optional<double> parse_config_number(const std::string& text);
 
 // A robot ready for the tools: its config (synthesised for a bare URDF) and model.
 struct Robot {

@@ -16,6 +16,7 @@ Command register_sample(CLI::App& app);
 Command register_train(CLI::App& app);
 Command register_mirror(CLI::App& app);
 Command register_generate(CLI::App& app);
+Command register_busplan(CLI::App& app);
 }  // namespace hycol::cli
 
 int main(int argc, char** argv) {
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   add(&register_train);
   add(&register_mirror);
   add(&register_generate);
+  add(&register_busplan);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

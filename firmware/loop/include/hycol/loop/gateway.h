@@ -47,6 +47,13 @@ extern "C" {
 #define HYCOL_GW_MAX_MOTORS 12
 #define HYCOL_GW_MAX_BUSES 4
 #define HYCOL_GW_RX_PER_TICK 8 /* frames read per bus and tick: bounds the tick */
+/* The resolutions of the gateway's moteus position command (hycol busplan
+ * counts its frame from the same initialiser): int32 position and velocity
+ * (±21,474 rev, ±21,474 rev/s), int16 feed-forward (±327 N·m), kp and kd
+ * scales and watchdog (±32 s). */
+#define HYCOL_GW_MOTEUS_FORMAT                                                                  \
+  {HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16, \
+   HYCOL_MOTEUS_INT16}
 
 typedef enum { HYCOL_GW_BOOT = 0, HYCOL_GW_WAIT_DRIVERS = 1, HYCOL_GW_ARMED = 2, HYCOL_GW_SAFE = 3 } hycol_gw_state;
 
