@@ -126,9 +126,17 @@ TEST(MlpTraining, FitsASmoothTargetDeterministically) {
   EXPECT_EQ(a.parameters(), b.parameters()) << "same seed, any thread count: same network";
   EXPECT_LT(r1.validation_rmse, 0.01);
   EXPECT_NEAR(hycol::rmse(a, validation), r1.validation_rmse, 1e-15);
-  o.seed = 2;
-  const hycol::Mlp c = hycol::train_mlp({4, 8, 1}, train, validation, o);
+  // Restart r of seed s starts as seed s + r: seeds whose windows of
+  // restarts overlap may keep the same start, so the other seed is taken past
+  // the first window.
+  EXPECT_GE(r1.seed, o.seed);
+  EXPECT_LT(r1.seed, o.seed + static_cast<std::uint64_t>(o.restarts));
+  o.seed += static_cast<std::uint64_t>(o.restarts);
+  hycol::MlpTrainingReport r3;
+  const hycol::Mlp c = hycol::train_mlp({4, 8, 1}, train, validation, o, &r3);
   EXPECT_NE(a.parameters(), c.parameters());
+  EXPECT_EQ(r3.restarts.size(), static_cast<std::size_t>(o.restarts));
+  EXPECT_NE(r3.seed, r1.seed);
 }
 
 TEST(MlpTraining, CutoffOnlyAsksForTheSideFarFromTheSurface) {
