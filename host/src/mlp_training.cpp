@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "hycol/conservative_offset.hpp"
 #include "hycol/error.hpp"
 #include "hycol/levenberg_marquardt.hpp"
 #include "hycol/parallel.hpp"
@@ -117,21 +118,7 @@ double rmse(const DistanceModel& model, const DistanceSet& set, unsigned threads
 }
 
 double lost_at_zero_false_negatives_pct(const DistanceModel& model, const DistanceSet& set, unsigned threads) {
-  Eigen::VectorXd d(set.size());
-  const unsigned t = thread_count(threads, static_cast<std::uint64_t>(set.size() / 4096 + 1));
-  parallel_rows(t, set.size(), [&](Eigen::Index begin, Eigen::Index end) {
-    for (Eigen::Index k = begin; k < end; ++k) d[k] = model.evaluate(set.q.col(k).data(), nullptr);
-  });
-  double offset = 0;
-  for (Eigen::Index k = 0; k < set.size(); ++k)
-    if (set.colliding(k)) offset = std::max(offset, d[k]);
-  Eigen::Index free = 0, lost = 0;
-  for (Eigen::Index k = 0; k < set.size(); ++k)
-    if (!set.colliding(k)) {
-      ++free;
-      lost += d[k] - offset <= 0;
-    }
-  return free ? 100.0 * static_cast<double>(lost) / static_cast<double>(free) : 0.0;
+  return classify(model, set, empirical_offset(model, set, threads), threads).lost_range_pct();
 }
 
 Mlp train_mlp(const std::vector<int>& layers, const DistanceSet& train, const DistanceSet& validation,
