@@ -7,6 +7,7 @@ project(hycol VERSION 0.1.0 LANGUAGES C CXX)
 option(HYCOL_BUILD_HOST "Build the host toolchain (hycol CLI and library)" ON)
 option(HYCOL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HYCOL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HYCOL_PRECOMPILED_HEADERS "Precompile the heavy third-party headers (CLI11, Eigen, JSON, GoogleTest) of the host build" ON)
 set(HYCOL_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with shared test data (robots/example-robot-data)")
 

@@ -3,7 +3,9 @@
 # <NAME>_info.c, <NAME>_f32.c, <NAME>_q.c; docs/generate.md), compiled with
 # the firmware's strict C11 flags and linked with the firmware model library
 # hycol_fw_model (which must exist in the same build, host or Cortex-M).
-# Link it by name and include "hycol_model_<NAME>.h":
+# and, when DIR has <NAME>_gateway.c, hycol_gateway_<NAME> (the gateway's
+# configuration, with the loop library hycol_fw_loop). Link it by name and
+# include "hycol_model_<NAME>.h" (or "hycol_gateway_<NAME>.h"):
 #
 #   include(HycolGenerated)
 #   hycol_generated_model(hookquad ${PROJECT_SOURCE_DIR}/generated/hookquad)
@@ -29,6 +31,15 @@ function(hycol_generated_model name dir)
   set_target_properties(hycol_model_${name} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   # The firmware's flags (firmware/CMakeLists.txt).
   target_compile_options(hycol_model_${name} PRIVATE -pedantic -Wall -Wextra -Wconversion -Wdouble-promotion -Werror)
+  # The gateway's configuration, when the robot config has a can: section:
+  # hycol_gateway_<NAME> (hycol_gateway_<NAME>.h, <NAME>_gateway.c), with the
+  # firmware loop library hycol_fw_loop.
+  if(EXISTS "${dir}/${name}_gateway.c")
+    add_library(hycol_gateway_${name} STATIC "${dir}/${name}_gateway.c")
+    target_link_libraries(hycol_gateway_${name} PUBLIC hycol_model_${name} hycol_fw_loop)
+    set_target_properties(hycol_gateway_${name} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+    target_compile_options(hycol_gateway_${name} PRIVATE -pedantic -Wall -Wextra -Wconversion -Wdouble-promotion -Werror)
+  endif()
 endfunction()
 
 # hycol_generated_models(OUT): the names of every model in generated/ (each

@@ -9,10 +9,11 @@ target_compile_options(hycol_fw_model PRIVATE -pedantic -Wall -Wextra -Wconversi
 # ISO C mode would otherwise forbid contraction) and sqrtf as one instruction
 # (errno is never read). Results stay within the stated float tolerances.
 target_compile_options(hycol_fw_model PRIVATE -ffp-contract=fast -fno-math-errno)
-# libm and the sanitizers are the host's; a cross build's executables link
-# newlib's libm themselves (boards/qemu-mps2).
+# libm (the host's, or newlib's in a cross build) after the library on every
+# link line; the sanitizers only on the host.
+target_link_libraries(hycol_fw_model PUBLIC m)
 if(NOT CMAKE_CROSSCOMPILING)
-  target_link_libraries(hycol_fw_model PUBLIC m hycol_sanitizers)
+  target_link_libraries(hycol_fw_model PUBLIC hycol_sanitizers)
 endif()
 
 # The motor-driver CAN codecs of the gateway (MIT mode, moteus CAN FD).

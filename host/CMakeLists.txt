@@ -33,26 +33,28 @@ add_library(hycol_host
   src/safety_model.cpp
   src/c_tables.cpp
   src/c_table_writer.cpp
+  src/c_text.cpp
+  src/gateway_c_writer.cpp
+  src/gateway_tables.cpp
   src/safety_reference.cpp)
 target_include_directories(hycol_host PUBLIC include)
-# The firmware's capacities and formats (hycol/model.h) for `hycol generate`: headers only.
-target_include_directories(hycol_host PRIVATE ${PROJECT_SOURCE_DIR}/firmware/include)
-# The gateway's capacities and host link layout (hycol/loop/gateway.h,
-# host_link.h) for the bus plan of `hycol busplan`: headers only.
-target_include_directories(hycol_host PRIVATE ${PROJECT_SOURCE_DIR}/firmware/loop/include)
 # zlib's crc32 for the generated tables' CRC-32 (zlib1g-dev, a dependency of libpng-dev).
 find_package(ZLIB REQUIRED)
 target_link_libraries(hycol_host
-  PUBLIC Eigen3::Eigen fcl Threads::Threads nlohmann_json::nlohmann_json hycol_sanitizers
+  # The firmware loop library (firmware/loop, with the CAN codecs and the
+  # model library): the capacities and formats of `hycol generate`, the MIT
+  # ranges and moteus command layout of `hycol busplan`, and the gateway
+  # configuration's own check and CRC-32.
+  PUBLIC Eigen3::Eigen fcl Threads::Threads nlohmann_json::nlohmann_json hycol_sanitizers hycol_fw_loop
   PRIVATE hycol_warnings NLopt::nlopt Qhull::qhull_r assimp::assimp yaml-cpp PkgConfig::URDFDOM PkgConfig::TINYXML
-    nanoflann::nanoflann PkgConfig::FFTW3 hycol_libsvm PNG::PNG ZLIB::ZLIB
-    # The gateway's CAN codecs (firmware/can): the MIT ranges and the moteus
-    # command layout of `hycol busplan` come from them.
-    hycol_fw_can)
+    nanoflann::nanoflann PkgConfig::FFTW3 hycol_libsvm PNG::PNG ZLIB::ZLIB)
 target_compile_definitions(hycol_host PUBLIC HYCOL_VERSION="${PROJECT_VERSION}")
 # Same bits on every machine (hycol/det_math.hpp): no fused multiply-add
 # contraction, whatever the compiler's default for the target.
 target_compile_options(hycol_host PRIVATE -ffp-contract=off -fno-fast-math)
+if(HYCOL_PRECOMPILED_HEADERS)
+  target_precompile_headers(hycol_host PRIVATE <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>)
+endif()
 
 add_executable(hycol
   tools/hycol/main.cpp
@@ -68,6 +70,11 @@ add_executable(hycol
   tools/hycol/cmd_generate.cpp
   tools/hycol/cmd_busplan.cpp)
 target_link_libraries(hycol PRIVATE hycol_host hycol_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+# CLI11, JSON and Eigen are parsed once for every command file, not ten
+# times (the sanitizer build spent about a minute per command file on them).
+if(HYCOL_PRECOMPILED_HEADERS)
+  target_precompile_headers(hycol PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core>)
+endif()
 
 include(HycolGenerated)
 add_subdirectory(tools/hycol-fw-eval)

@@ -4,17 +4,11 @@
 #include <float.h>
 #include <math.h>
 
-#include "crc_stream.h"
+#include "hycol/crc_stream.h"
 #include "hycol/fast_math_f32.h"
 #include "hycol/model.h"
 
 /* ------------------------------------------------------------ checking */
-
-static uint32_t crc_f32(uint32_t crc, float v) {
-  uint32_t bits;
-  memcpy(&bits, &v, sizeof bits);
-  return crc_u32(crc, bits);
-}
 
 static uint32_t crc_f32s(uint32_t crc, const float* v, uint32_t count) {
   for (uint32_t i = 0; i < count; ++i) crc = crc_f32(crc, v[i]);

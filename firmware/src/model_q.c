@@ -21,7 +21,7 @@
  * adds 1 and 1. The rest is 32 x 32 -> 64 multiplies (the 128-bit products of the
  * closest points are 4 each).
  */
-#include "crc_stream.h"
+#include "hycol/crc_stream.h"
 #include "hycol/fixed_math.h"
 #include "hycol/model.h"
 

@@ -9,58 +9,17 @@
 #include <sstream>
 
 #include "hycol/c_tables.hpp"
+#include "hycol/c_text.hpp"
+#include "hycol/gateway_c_writer.hpp"
 #include "hycol/error.hpp"
 #include "hycol/safety_model.hpp"
 
 namespace hycol {
 namespace {
 
-std::string upper(const std::string& s) {
-  std::string u = s;
-  for (char& c : u) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return u;
-}
-
-// Text that is safe inside a C block comment.
-std::string comment_text(const std::string& s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    if (c == '*' && i + 1 < s.size() && s[i + 1] == '/') out += "* ";
-    else if (c == '/' && i + 1 < s.size() && s[i + 1] == '*') out += "/ ";
-    else if (c < 0x20 || c == 0x7F) out += '?';
-    else out += static_cast<char>(c);
-  }
-  return out;
-}
-
-// A C string literal: printable ASCII as is, the rest (and ", \, ?) escaped.
-std::string c_string(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\' || c == '?') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c >= 0x20 && c < 0x7F) {
-      out += static_cast<char>(c);
-    } else {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\%03o", c);
-      out += buffer;
-    }
-  }
-  return out + "\"";
-}
-
 std::string g(double v, int precision = 6) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.*g", precision, v);
-  return buffer;
-}
-
-std::string hex32(std::uint32_t v) {
-  char buffer[16];
-  std::snprintf(buffer, sizeof buffer, "0x%08Xu", static_cast<unsigned>(v));
   return buffer;
 }
 
@@ -432,6 +391,9 @@ GeneratedSources generate_c_sources(const SafetyModelDescription& d) {
   out.files.emplace_back(d.name + "_info.c", info_file(d, n, out.crc32_f32, out.crc32_q));
   out.files.emplace_back(d.name + "_f32.c", tables_file(d, n, ft, false));
   out.files.emplace_back(d.name + "_q.c", tables_file(d, n, qt, true));
+  const GatewaySources gateway = gateway_c_sources(d);
+  out.files.insert(out.files.end(), gateway.files.begin(), gateway.files.end());
+  out.crc32_gateway = gateway.crc32;
   return out;
 }
 

@@ -414,7 +414,8 @@ CanConfig parse_can_root(const YAML::Node& root, const std::string& file, int li
   c.line = line;
   const Reader r(c.file);
   try {
-    r.check_keys(root, "can", {"buses", "host", "motors", "timeouts", "telemetry_hz", "safe", "rearm_ticks"});
+    r.check_keys(root, "can",
+                 {"buses", "host", "motors", "timeouts", "telemetry_hz", "safe", "rearm_ticks", "moteus_source"});
 
     // buses
     const YAML::Node buses = r.required(root, "can", "buses");
@@ -519,10 +520,19 @@ CanConfig parse_can_root(const YAML::Node& root, const std::string& file, int li
 
     // timeouts
     const YAML::Node timeouts = r.required(root, "can", "timeouts");
-    r.check_keys(timeouts, "can.timeouts", {"driver_reply_us", "host_stream_ms"});
+    r.check_keys(timeouts, "can.timeouts", {"driver_reply_us", "host_stream_ms", "max_extrapolation_us"});
     const YAML::Node reply = r.required(timeouts, "can.timeouts", "driver_reply_us");
     c.driver_reply_us = r.positive(reply, "can.timeouts.driver_reply_us", "µs");
     c.driver_reply_line = r.line(reply);
+    c.max_extrapolation_us = c.driver_reply_us;
+    if (const YAML::Node e = timeouts["max_extrapolation_us"]) {
+      c.max_extrapolation_us = r.positive(e, "can.timeouts.max_extrapolation_us", "µs");
+      // A state older than driver_reply_us is lost: extrapolating further is never used.
+      if (c.max_extrapolation_us > c.driver_reply_us)
+        r.fail(e, "can.timeouts.max_extrapolation_us",
+               num(c.max_extrapolation_us) + " µs exceeds can.timeouts.driver_reply_us (" + num(c.driver_reply_us) +
+                   " µs), past which a joint's state is lost anyway");
+    }
     const YAML::Node stream = r.required(timeouts, "can.timeouts", "host_stream_ms");
     c.host_stream_ms = r.positive(stream, "can.timeouts.host_stream_ms", "ms");
     if (c.host_stream_ms < host_period_ms)
@@ -569,6 +579,11 @@ CanConfig parse_can_root(const YAML::Node& root, const std::string& file, int li
     } else if (any_moteus) {
       r.fail(safe, "can.safe.damping_fraction",
              "required key is missing (the moteus drives' kd_scale in the safe state, (0, 1])");
+    }
+
+    if (const YAML::Node source = root["moteus_source"]) {
+      if (!any_moteus) r.fail(source, "can.moteus_source", "no motor speaks moteus");
+      c.moteus_source = static_cast<int>(r.integer(source, "can.moteus_source", 0x7F));
     }
 
     const YAML::Node rearm = r.required(root, "can", "rearm_ticks");

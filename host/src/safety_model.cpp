@@ -26,7 +26,7 @@ namespace {
 
 std::string model_file_content(const std::string& path);
 
-// firmware/src/crc_stream.h hashes at most 128 bytes of a name.
+// firmware/include/hycol/crc_stream.h hashes at most 128 bytes of a name.
 constexpr std::size_t kMaxNameLength = 127;
 
 std::string read_bytes(const std::string& path) {
@@ -403,6 +403,9 @@ struct Builder {
     // The pairs file and the model files are named by role, not by where they
     // are: the same inputs from another folder (the demo's build/demo/) give
     // the same tables.
+    if (robot.config.can && fs::absolute(robot.config.can->file).lexically_normal() !=
+                                fs::absolute(d.config_path).lexically_normal())
+      d.inputs.push_back({input_name(robot.config.can->file, ""), robot.config.can->file, ""});
     d.inputs.push_back({"pairs.json", d.pairs_path, ""});
     for (const SafetyNetwork& n : d.networks)
       d.inputs.push_back({"models/" + fs::path(n.file).filename().generic_string(), n.file, model_file_content(n.file)});
@@ -525,6 +528,10 @@ SafetyModelDescription describe_safety_model(const Robot& robot, const std::stri
   if (d.networks.size() > HYCOL_MAX_NETWORKS)
     throw InputError(b.models_dir + ": " + capacity_error("networks", d.networks.size(), "HYCOL_MAX_NETWORKS", HYCOL_MAX_NETWORKS));
   b.build_torque_limits();
+  if (robot.config.can) {
+    d.can = *robot.config.can;
+    d.can_plan = plan_can_buses(*d.can);
+  }
   b.collect_inputs();
   return d;
 }

@@ -3,18 +3,27 @@
 # when it is missing and fail in CI (CI=true).
 add_library(hycol_test_support STATIC test_support.cpp)
 target_include_directories(hycol_test_support PUBLIC .)
-target_link_libraries(hycol_test_support PUBLIC hycol_host GTest::gtest)
+target_link_libraries(hycol_test_support PUBLIC hycol_host GTest::gtest PRIVATE hycol_warnings)
 target_compile_definitions(hycol_test_support PUBLIC
   HYCOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HYCOL_SHARED_DIR="${HYCOL_SHARED_DIR}"
   HYCOL_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
   HYCOL_CLI_PATH="$<TARGET_FILE:hycol>")
+if(HYCOL_PRECOMPILED_HEADERS)
+  target_precompile_headers(hycol_test_support PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>)
+endif()
 
 function(hycol_add_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE hycol_test_support hycol_warnings GTest::gtest_main fcl
     nlohmann_json::nlohmann_json PkgConfig::TINYXML)
   add_dependencies(${name} hycol)
+  # One precompiled GoogleTest + Eigen + JSON for every test executable.
+  if(HYCOL_PRECOMPILED_HEADERS)
+    if(TARGET hycol_test_support)
+      target_precompile_headers(${name} REUSE_FROM hycol_test_support)
+    endif()
+  endif()
   gtest_discover_tests(${name}
     TEST_PREFIX "${name}."
     PROPERTIES LABELS ${label}
@@ -47,7 +56,7 @@ target_link_libraries(test_can PRIVATE hycol_fw_can)
 hycol_add_test(test_busplan loop test_busplan.cpp)
 # The gateway loop (firmware/loop) on a scripted board, with the bundled robot's model.
 hycol_add_test(test_gateway loop test_gateway.cpp)
-target_link_libraries(test_gateway PRIVATE hycol_fw_loop hycol_fw_models)
+target_link_libraries(test_gateway PRIVATE hycol_fw_loop hycol_fw_models hycol_gateway_hookquad hycol_gateway_solo12)
 hycol_add_test(test_joint_space joint_space test_surface_sampling.cpp test_surface_distance.cpp test_mlp.cpp
   test_conservative_offset.cpp test_fourier_model.cpp test_svm_model.cpp test_field_plots.cpp test_cli_train.cpp)
 

@@ -434,7 +434,10 @@ TEST(BusPlanCli, Solo12Json) {
 }
 
 TEST(BusPlanCli, NoCanSection) {
-  const auto r = run_cli({"busplan", hycol::test::bundled_config()});
+  const std::string dir = hycol::test::temp_dir("busplan_no_can");
+  hycol::test::write_file(dir + "/robot.yaml",
+                          "urdf: " + hycol::test::source_path("host/robots/hookquad/hookquad.urdf") + "\n");
+  const auto r = run_cli({"busplan", dir + "/robot.yaml"});
   expect_cli_error(r, {"robot.yaml: can: no CAN section", "--can FILE"});
 }
 

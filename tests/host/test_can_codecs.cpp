@@ -243,6 +243,45 @@ TEST(CanMit, RoundTripWithinOneStep) {
   }
 }
 
+// The driver's side: a reply read back by the gateway's decoder, a command
+// read back by the driver, both within one code step; specials refused.
+TEST(CanMit, DriverSideRoundTrips) {
+  for (const hycol_mit_ranges* r : {&hycol_mit_ranges_mini_cheetah, &hycol_mit_ranges_ak80_9}) {
+    hycol_mit_reply sent{};
+    sent.motor_id = 7;
+    sent.position = 1.234f;
+    sent.velocity = -3.5f;
+    sent.torque = 2.25f;
+    sent.temperature_raw = 40;
+    sent.error = HYCOL_MIT_ERROR_OVER_CURRENT;
+    hycol_can_frame f{};
+    ASSERT_EQ(hycol_mit_encode_reply(r, &sent, &f), HYCOL_CAN_OK);
+    EXPECT_EQ(f.len, static_cast<uint8_t>(r->reply));
+    hycol_mit_reply got{};
+    ASSERT_EQ(hycol_mit_decode_reply(r, 7, &f, &got), HYCOL_CAN_OK);
+    EXPECT_NEAR(got.position, sent.position, (r->p_max - r->p_min) / 65535.0f);
+    EXPECT_NEAR(got.velocity, sent.velocity, (r->v_max - r->v_min) / 4095.0f);
+    EXPECT_NEAR(got.torque, sent.torque, (r->t_max - r->t_min) / 4095.0f);
+    EXPECT_EQ(got.error, r->reply == HYCOL_MIT_REPLY_8 ? HYCOL_MIT_ERROR_OVER_CURRENT : 0);
+    sent.torque = NAN;
+    EXPECT_EQ(hycol_mit_encode_reply(r, &sent, &f), HYCOL_CAN_ERR_NOT_FINITE);
+
+    const hycol_mit_command c{-0.75f, 10.0f, 40.0f, 1.5f, -4.0f};
+    ASSERT_EQ(hycol_mit_encode_command(r, 7, &c, &f), HYCOL_CAN_OK);
+    hycol_mit_command back{};
+    ASSERT_EQ(hycol_mit_decode_command(r, &f, &back), HYCOL_CAN_OK);
+    EXPECT_NEAR(back.position, c.position, (r->p_max - r->p_min) / 65535.0f);
+    EXPECT_NEAR(back.velocity, c.velocity, (r->v_max - r->v_min) / 4095.0f);
+    EXPECT_NEAR(back.kp, c.kp, r->kp_max / 4095.0f);
+    EXPECT_NEAR(back.kd, c.kd, r->kd_max / 4095.0f);
+    EXPECT_NEAR(back.torque, c.torque, (r->t_max - r->t_min) / 4095.0f);
+    ASSERT_EQ(hycol_mit_encode_special(7, HYCOL_MIT_ENTER_MOTOR_MODE, &f), HYCOL_CAN_OK);
+    EXPECT_EQ(hycol_mit_decode_command(r, &f, &back), HYCOL_CAN_ERR_RESERVED);
+    f.len = 6;
+    EXPECT_EQ(hycol_mit_decode_command(r, &f, &back), HYCOL_CAN_ERR_LENGTH);
+  }
+}
+
 TEST(CanMit, SpecialFrames) {
   const struct {
     hycol_mit_special which;
@@ -319,6 +358,34 @@ TEST(CanMoteus, DocumentedReply) {
   EXPECT_FLOAT_EQ(r.voltage, 12.0f);
   EXPECT_FLOAT_EQ(r.temperature, 20.0f);
   EXPECT_EQ(r.fault, 0);
+}
+
+// The servo's side builds the documented reply byte for byte.
+TEST(CanMoteus, EncodedReplyIsTheDocumentedOne) {
+  hycol_moteus_reply r{};
+  r.mode = HYCOL_MOTEUS_MODE_POSITION;
+  r.position = 0.008f;
+  r.velocity = 0.064f;
+  r.torque = -1.44f;
+  r.voltage = 12.0f;
+  r.temperature = 20.0f;
+  r.fault = 0;
+  const hycol_moteus_address servo1_to_host{1, 0, 0};
+  hycol_can_frame f{};
+  ASSERT_EQ(hycol_moteus_encode_reply(&servo1_to_host, &r, &f), HYCOL_CAN_OK);
+  EXPECT_EQ(payload(f), from_hex("2404000a005000000170ff230d181400"));
+  EXPECT_EQ(f.id, 0x100u);
+  EXPECT_EQ(f.len, 16u);
+  r.torque = INFINITY;
+  EXPECT_EQ(hycol_moteus_encode_reply(&servo1_to_host, &r, &f), HYCOL_CAN_ERR_NOT_FINITE);
+  r.torque = 0.0f;
+  r.position = NAN;  // a drive without a position says so with the NaN integer
+  ASSERT_EQ(hycol_moteus_encode_reply(&servo1_to_host, &r, &f), HYCOL_CAN_OK);
+  hycol_moteus_reply back{};
+  ASSERT_EQ(hycol_moteus_decode_reply(&f, &back), HYCOL_CAN_OK);
+  EXPECT_TRUE(std::isnan(back.position));
+  r.mode = 300;
+  EXPECT_EQ(hycol_moteus_encode_reply(&servo1_to_host, &r, &f), HYCOL_CAN_ERR_RANGE);
 }
 
 TEST(CanMoteus, TruncationWouldMissTheDocumentedCount) {

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "hycol/loop/gateway.h"
+#include "hycol_gateway_hookquad.h"
+#include "hycol_gateway_solo12.h"
 #include "hycol_model_hookquad.h"
 
 namespace {
@@ -99,6 +101,9 @@ hycol_gw_config mit_config() {
   c.bus_count = 3;
   c.host_bus = kHostBus;
   c.moteus_source = 0;
+  c.buses[0] = {"can0", 1000000u, 1000000u, 0u};
+  c.buses[1] = {"can1", 1000000u, 1000000u, 0u};
+  c.buses[kHostBus] = {"host", 1000000u, 5000000u, 1u};
   for (uint8_t m = 0; m < 12; ++m) {
     hycol_gw_motor& mo = c.motors[m];
     mo.joint = m;
@@ -144,7 +149,13 @@ struct World {
   World() = default;
   World(const World&) = delete;  // the board's context points into this object
   World& operator=(const World&) = delete;
-  int32_t init(const hycol_model_f32* model = &hycol_hookquad_f32) { return hycol_gw_init(&gw, &config, model); }
+  // As `hycol generate` seals a configuration: the model's content hash and
+  // the configuration's CRC-32, after every edit a test made.
+  int32_t init(const hycol_model_f32* model = &hycol_hookquad_f32) {
+    config.content_hash = model->info->content_hash;
+    config.crc32 = hycol_gw_config_crc32(&config);
+    return hycol_gw_init(&gw, &config, model);
+  }
 
   const hycol_gw_motor* motor_for(uint8_t bus, uint8_t id) const {
     for (uint32_t m = 0; m < config.motor_count; ++m)
@@ -212,6 +223,11 @@ TEST(Gateway, InitRefusesContradictoryConfigurations) {
   EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motor_count = 11; }));            // the model has 12 joints
   EXPECT_TRUE(refused([](hycol_gw_config& c) { c.damping_fraction = 1.5f; }));
   EXPECT_TRUE(refused([](hycol_gw_config& c) { c.rearm_ticks = 0; }));
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.buses[kHostBus].fd = 0; }));   // the host link needs FD
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.buses[0].name = nullptr; }));
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].mit.reply = static_cast<hycol_mit_reply_format>(7); }));
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].protocol = HYCOL_GW_MOTEUS; c.motors[0].moteus_kp = 1.0f;
+                                                c.motors[0].moteus_kd = 1.0f; }));  // moteus on a classic bus
   EXPECT_EQ(hycol_gw_init(nullptr, &w.config, &hycol_hookquad_f32), HYCOL_GW_ERR_ARGUMENT);
 }
 
@@ -377,6 +393,62 @@ TEST(Gateway, BadTablesNeverArm) {
   EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_TABLES, 0u);
 }
 
+// A configuration changed after it was sealed (a flipped bit in flash), or
+// sealed for other tables, is caught at BOOT: SAFE, never armed.
+TEST(Gateway, AConfigurationOfOtherTablesOrWithAWrongCrcNeverArms) {
+  {
+    World w;
+    ASSERT_EQ(w.init(), 0);
+    EXPECT_EQ(hycol_gw_config_verify(&w.config, &hycol_hookquad_f32), 0);
+    w.config.motors[4].torque_limit = 50.0f;  // still a valid configuration: init would take it
+    EXPECT_EQ(hycol_gw_config_check(&w.config, 12), 0);
+    EXPECT_EQ(hycol_gw_config_verify(&w.config, &hycol_hookquad_f32), HYCOL_GW_ERR_CRC);
+    w.host_flags = HYCOL_HOST_ARM | HYCOL_HOST_CLEAR_FAULTS;
+    w.run(50);
+    EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
+    EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_TABLES, 0u);
+  }
+  {
+    World w;
+    ASSERT_EQ(w.init(), 0);
+    w.config.content_hash = "0123456789abcdef";  // another generation's tables
+    w.config.crc32 = hycol_gw_config_crc32(&w.config);
+    EXPECT_EQ(hycol_gw_config_verify(&w.config, &hycol_hookquad_f32), HYCOL_GW_ERR_HASH);
+    w.host_flags = HYCOL_HOST_ARM | HYCOL_HOST_CLEAR_FAULTS;
+    w.run(50);
+    EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
+    EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_TABLES, 0u);
+  }
+}
+
+// Every field is in the CRC: a change of any one changes it.
+TEST(Gateway, ConfigurationCrcCoversEveryField) {
+  World w;
+  ASSERT_EQ(w.init(), 0);
+  const uint32_t sealed = w.config.crc32;
+  auto changes = [&](auto edit) {
+    hycol_gw_config c = w.config;
+    edit(c);
+    return hycol_gw_config_crc32(&c) != sealed;
+  };
+  EXPECT_EQ(hycol_gw_config_crc32(&w.config), sealed);
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.moteus_source = 1; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.buses[1].name = "can9"; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.buses[0].bitrate = 500000u; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.buses[2].data_bitrate = 2000000u; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.motors[11].mit.t_max = 17.0f; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.motors[11].mit.reply = HYCOL_MIT_REPLY_8; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.motors[0].zero_offset = 0.001f; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.motors[5].period_us = 300u; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.host_state_id = 0x111u; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.max_extrapolation_us = 999u; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.telemetry_period_us = 20000u; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.damping_fraction = 0.31f; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.rearm_ticks = 11u; }));
+  EXPECT_TRUE(changes([](hycol_gw_config& c) { c.content_hash = "x"; }));
+  EXPECT_FALSE(changes([](hycol_gw_config& c) { c.motors[11].joint = c.motors[11].joint; }));
+}
+
 TEST(Gateway, MalformedHostFramesAreFaultsAndNothingNonFiniteOrBeyondLimitsIsSent) {
   World w;
   arm(w);
@@ -498,6 +570,7 @@ hycol_can_frame moteus_reply(uint8_t servo, float position_rev, float velocity_r
 
 TEST(Gateway, MoteusSafeHoldsThePositionWithDampingScalesAndRelaysWhenArmed) {
   World w;
+  w.config.buses[1] = {"can1", 1000000u, 5000000u, 1u};  // moteus speaks CAN FD
   for (uint8_t m = 6; m < 12; ++m) {
     hycol_gw_motor& mo = w.config.motors[m];
     mo.protocol = HYCOL_GW_MOTEUS;
@@ -556,3 +629,27 @@ TEST(Gateway, MoteusSafeHoldsThePositionWithDampingScalesAndRelaysWhenArmed) {
 }
 
 }  // namespace
+
+// The configurations `hycol generate` wrote from the robots' can: sections
+// pass the firmware's own check, carry their tables' hash and a CRC the
+// firmware computes alike, and boot into WAIT_DRIVERS.
+TEST(Gateway, GeneratedConfigurationsBoot) {
+  const struct {
+    const hycol_gw_config* config;
+    const hycol_model_f32* model;
+  } robots[] = {{&hycol_hookquad_gateway, &hycol_hookquad_f32}, {&hycol_solo12_gateway, &hycol_solo12_f32}};
+  for (const auto& r : robots) {
+    EXPECT_EQ(hycol_gw_config_check(r.config, r.model->joint_count), 0);
+    EXPECT_EQ(hycol_gw_config_crc32(r.config), r.config->crc32);
+    EXPECT_EQ(hycol_gw_config_verify(r.config, r.model), 0);
+    hycol_gateway gw{};
+    ScriptedBoard board;
+    const hycol_board b = board.board();
+    ASSERT_EQ(hycol_gw_init(&gw, r.config, r.model), 0);
+    hycol_gw_tick(&gw, &b);
+    EXPECT_EQ(gw.state, HYCOL_GW_WAIT_DRIVERS) << "faults " << gw.latched;
+    EXPECT_EQ(gw.latched, 0u);
+  }
+  // The tables of one robot and the configuration of the other: refused at BOOT.
+  EXPECT_EQ(hycol_gw_config_verify(&hycol_solo12_gateway, &hycol_hookquad_f32), HYCOL_GW_ERR_HASH);
+}

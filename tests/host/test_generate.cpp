@@ -27,7 +27,9 @@ using hycol::test::temp_dir;
 
 namespace {
 
-const char* const kGeneratedFiles[] = {"hycol_model_%s.h", "%s_info.c", "%s_f32.c", "%s_q.c"};
+// The bundled robots have a can: section: the gateway configuration too.
+const char* const kGeneratedFiles[] = {"hycol_model_%s.h", "%s_info.c", "%s_f32.c", "%s_q.c", "hycol_gateway_%s.h",
+                                      "%s_gateway.c"};
 
 std::vector<std::string> generated_files(const std::string& name) {
   std::vector<std::string> out;
@@ -211,7 +213,7 @@ TEST(CliGenerate, CommittedSolo12IsFresh) {
 std::string copy_hookquad() {
   const std::string dir = temp_dir("hookquad");
   const fs::path from = source_path("host/robots/hookquad");
-  for (const char* f : {"robot.yaml", "hookquad.urdf", "pairs.json"}) fs::copy_file(from / f, fs::path(dir) / f);
+  for (const char* f : {"robot.yaml", "hookquad.urdf", "pairs.json", "can.yaml"}) fs::copy_file(from / f, fs::path(dir) / f);
   fs::create_directories(fs::path(dir) / "models");
   for (const auto& e : fs::directory_iterator(from / "models")) fs::copy_file(e.path(), fs::path(dir) / "models" / e.path().filename());
   return dir;
@@ -237,6 +239,55 @@ TEST(CliGenerate, SameInputsSameBytesAndNoAbsolutePaths) {
   const std::string c = temp_dir("c");
   ASSERT_EQ(run_cli({"generate", robot + "/robot.yaml", "-o", c}).exit_code, 0);
   EXPECT_NE(hycol::test::read_file(c + "/hookquad_info.c"), hycol::test::read_file(a + "/hookquad_info.c"));
+}
+
+// The can: file is an input: another bus plan changes the gateway
+// configuration and the hash, not the model tables. Without a can: section
+// there is no gateway configuration; a can: the firmware could not run is
+// refused with its field, and nothing is written.
+TEST(CliGenerate, CanSectionIsTheGatewayConfiguration) {
+  const std::string robot = copy_hookquad();
+  const std::string a = temp_dir("a");
+  ASSERT_EQ(run_cli({"generate", robot + "/robot.yaml", "-o", a}).exit_code, 0);
+  const std::string gateway = hycol::test::read_file(a + "/hookquad_gateway.c");
+  EXPECT_NE(gateway.find(".period_us = 1900u"), std::string::npos) << "hycol busplan's period of the 6 MIT motors";
+  EXPECT_NE(gateway.find(".host_timeout_us = 5000u"), std::string::npos);
+  EXPECT_NE(gateway.find(".torque_limit = 2.7f"), std::string::npos);
+
+  std::string can = hycol::test::read_file(robot + "/can.yaml");
+  can.replace(can.find("telemetry_hz: 100"), 17, "telemetry_hz: 50");
+  hycol::test::write_file(robot + "/can.yaml", can);
+  const std::string b = temp_dir("b");
+  ASSERT_EQ(run_cli({"generate", robot + "/robot.yaml", "-o", b}).exit_code, 0);
+  EXPECT_NE(hycol::test::read_file(b + "/hookquad_gateway.c").find(".telemetry_period_us = 20000u"), std::string::npos);
+  EXPECT_NE(hycol::test::read_file(b + "/hookquad_info.c"), hycol::test::read_file(a + "/hookquad_info.c"))
+      << "the hash covers can.yaml";
+  const auto after_banner = [](const std::string& text) { return text.substr(text.find("*/")); };
+  EXPECT_EQ(after_banner(hycol::test::read_file(b + "/hookquad_f32.c")),
+            after_banner(hycol::test::read_file(a + "/hookquad_f32.c")))
+      << "the tables themselves do not change";
+
+  std::string yaml = hycol::test::read_file(robot + "/robot.yaml");
+  yaml.replace(yaml.find("can: can.yaml"), 13, "");
+  hycol::test::write_file(robot + "/robot.yaml", yaml);
+  const std::string c = a;  // over the folder with a gateway configuration: it goes, it would be stale
+  const auto without = run_cli({"generate", robot + "/robot.yaml", "-o", c});
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_FALSE(fs::exists(c + "/hookquad_gateway.c"));
+  EXPECT_FALSE(fs::exists(c + "/hycol_gateway_hookquad.h"));
+  EXPECT_TRUE(fs::exists(c + "/hookquad_f32.c"));
+  EXPECT_NE(without.out.find("removed"), std::string::npos) << without.out;
+
+  yaml += "can: can.yaml\n";
+  hycol::test::write_file(robot + "/robot.yaml", yaml);
+  can.replace(can.find("rate_hz: 1000"), 13, "rate_hz: 20000");
+  hycol::test::write_file(robot + "/can.yaml", can);
+  const std::string d = temp_dir("d");
+  const auto r = run_cli({"generate", robot + "/robot.yaml", "-o", d});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("can.yaml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("can.host.rate_hz"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d + "/hookquad_info.c"));
 }
 
 // A retrained model file with the same weights differs only in its timings:
@@ -392,7 +443,7 @@ TEST(CliGenerate, AFailedRunLeavesThePreviousFiles) {
     (void)e;
     ++files;
   }
-  EXPECT_EQ(files, 4u) << "temporary or extra files left";
+  EXPECT_EQ(files, generated_files("hookquad").size()) << "temporary or extra files left";
   for (std::size_t i = 0; i < before.size(); ++i)
     EXPECT_TRUE(hycol::test::read_file(out + "/" + generated_files("hookquad")[i]) == before[i]);
 }

@@ -125,6 +125,33 @@ foreach(name IN LISTS hycol_golden_models)
     set_tests_properties(qemu.golden.${name} PROPERTIES LABELS qemu WILL_FAIL TRUE)
   endif()
 
+  # The gateway's tick on the generated configuration (docs/performance.md):
+  # the loop's instructions per tick against its budget, on the float core.
+  if(path_f32 AND TARGET hycol_gateway_${name})
+    hycol_qemu_executable(hycol-gateway-${name} gateway_bench.c)
+    target_compile_definitions(hycol-gateway-${name} PRIVATE HYCOL_BENCH_ROBOT=${name}
+      "HYCOL_BENCH_HEADER=\"hycol_gateway_${name}.h\"")
+    target_compile_options(hycol-gateway-${name} PRIVATE -Wall -Wextra -Wdouble-promotion -Werror)
+    target_link_libraries(hycol-gateway-${name} PRIVATE hycol_gateway_${name})
+    add_test(NAME qemu.gateway.${name} COMMAND hycol-gateway-${name})
+    set_tests_properties(qemu.gateway.${name} PROPERTIES LABELS "qemu;bench;loop" TIMEOUT ${HYCOL_QEMU_TIMEOUT}
+      FAIL_REGULAR_EXPRESSION "FAIL")
+    # Per-function profile of the armed and busy ticks (not a test): cmake --build ... --target profile-gateway-<name>
+    find_package(Python3 COMPONENTS Interpreter)
+    if(Python3_Interpreter_FOUND)
+      hycol_qemu_executable(hycol-gateway-profile-${name} EXCLUDE_FROM_ALL gateway_bench.c)
+      target_compile_definitions(hycol-gateway-profile-${name} PRIVATE HYCOL_BENCH_ROBOT=${name}
+        "HYCOL_BENCH_HEADER=\"hycol_gateway_${name}.h\"" HYCOL_BENCH_PROFILE=1 HYCOL_BENCH_TICKS=400u
+        HYCOL_BENCH_BUSY_TICKS=50u)
+      target_link_libraries(hycol-gateway-profile-${name} PRIVATE hycol_gateway_${name})
+      add_custom_target(profile-gateway-${name}
+        COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/profile.py" --qemu "${HYCOL_QEMU_SYSTEM_ARM}"
+          --machine ${HYCOL_QEMU_MACHINE} --elf $<TARGET_FILE:hycol-gateway-profile-${name}> --phases armed,busy
+          --evaluations 400,50
+        DEPENDS hycol-gateway-profile-${name} USES_TERMINAL)
+    endif()
+  endif()
+
   if(NOT path_f32 AND NOT path_q)
     continue()
   endif()

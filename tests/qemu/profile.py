@@ -65,12 +65,18 @@ def main():
     ap.add_argument("--machine", required=True)
     ap.add_argument("--elf", required=True)
     ap.add_argument("--phases", required=True, help="names of the marked phases, in order, comma-separated")
-    ap.add_argument("--evaluations", type=int, required=True, help="evaluations per phase (golden vectors)")
+    ap.add_argument("--evaluations", required=True,
+                    help="evaluations (or ticks) per phase: one number for every phase, or one per phase, comma-separated")
     ap.add_argument("--top", type=int, default=25)
     ap.add_argument("--keep-log", help="keep the QEMU trace in this file")
     ap.add_argument("--addr2line", default="arm-none-eabi-addr2line")
     args = ap.parse_args()
     phases = args.phases.split(",")
+    counts = [int(n) for n in args.evaluations.split(",")]
+    if len(counts) == 1:
+        counts *= len(phases)
+    if len(counts) != len(phases):
+        ap.error("--evaluations: one number, or one per phase")
 
     fd, log = tempfile.mkstemp(prefix="hycol-profile-", suffix=".log")
     os.close(fd)
@@ -118,8 +124,7 @@ def main():
         # Every executed address -> (symbol, innermost inlined function, source line), from the ELF's DWARF.
         addresses = sorted({a for counter in per_phase for block in counter for a in block})
         where = locate(args.addr2line, args.elf, addresses)
-        n = args.evaluations
-        for name, counter in zip(phases, per_phase):
+        for name, counter, n in zip(phases, per_phase, counts):
             by_addr = collections.Counter()
             for block, executions in counter.items():
                 for a in block:

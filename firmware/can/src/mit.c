@@ -119,3 +119,41 @@ int32_t hycol_mit_decode_special(const hycol_can_frame* frame, hycol_mit_special
 int32_t hycol_mit_temperature_c(uint8_t temperature_raw) {
   return temperature_raw < 128u ? (int32_t)temperature_raw : (int32_t)temperature_raw - 256;
 }
+
+int32_t hycol_mit_encode_reply(const hycol_mit_ranges* ranges, const hycol_mit_reply* reply, hycol_can_frame* out) {
+  if (!ranges_ok(ranges) || reply == 0 || out == 0 || reply->motor_id == 0u) return HYCOL_CAN_ERR_ARGUMENT;
+  if (!is_finite(reply->position) || !is_finite(reply->velocity) || !is_finite(reply->torque))
+    return HYCOL_CAN_ERR_NOT_FINITE;
+  const uint32_t p = to_code(reply->position, ranges->p_min, ranges->p_max, kMax16);
+  const uint32_t v = to_code(reply->velocity, ranges->v_min, ranges->v_max, kMax12);
+  const uint32_t t = to_code(reply->torque, ranges->t_min, ranges->t_max, kMax12);
+  out->id = 0u;
+  out->len = (uint8_t)ranges->reply;
+  out->flags = 0u;
+  out->data[0] = reply->motor_id;
+  out->data[1] = (uint8_t)(p >> 8);
+  out->data[2] = (uint8_t)(p & 0xFFu);
+  out->data[3] = (uint8_t)(v >> 4);
+  out->data[4] = (uint8_t)(((v & 0xFu) << 4) | (t >> 8));
+  out->data[5] = (uint8_t)(t & 0xFFu);
+  out->data[6] = ranges->reply == HYCOL_MIT_REPLY_8 ? reply->temperature_raw : 0u;
+  out->data[7] = ranges->reply == HYCOL_MIT_REPLY_8 ? reply->error : 0u;
+  return HYCOL_CAN_OK;
+}
+
+int32_t hycol_mit_decode_command(const hycol_mit_ranges* ranges, const hycol_can_frame* frame,
+                                 hycol_mit_command* out) {
+  if (!ranges_ok(ranges) || frame == 0 || out == 0) return HYCOL_CAN_ERR_ARGUMENT;
+  if (frame->len != 8u) return HYCOL_CAN_ERR_LENGTH;
+  hycol_mit_special which;
+  if (hycol_mit_decode_special(frame, &which) == HYCOL_CAN_OK) return HYCOL_CAN_ERR_RESERVED;
+  const uint8_t* d = frame->data;
+  hycol_mit_command c;
+  c.position = from_code(((uint32_t)d[0] << 8) | d[1], ranges->p_min, ranges->p_max, kMax16);
+  c.velocity = from_code(((uint32_t)d[2] << 4) | ((uint32_t)d[3] >> 4), ranges->v_min, ranges->v_max, kMax12);
+  c.kp = from_code((((uint32_t)d[3] & 0xFu) << 8) | d[4], 0.0f, ranges->kp_max, kMax12);
+  c.kd = from_code(((uint32_t)d[5] << 4) | ((uint32_t)d[6] >> 4), 0.0f, ranges->kd_max, kMax12);
+  c.torque = from_code((((uint32_t)d[6] & 0xFu) << 8) | d[7], ranges->t_min, ranges->t_max, kMax12);
+  *out = c;
+  return HYCOL_CAN_OK;
+}

@@ -351,3 +351,22 @@ int32_t hycol_moteus_decode_reply(const hycol_can_frame* frame, hycol_moteus_rep
   *out = r;
   return HYCOL_CAN_OK;
 }
+
+int32_t hycol_moteus_encode_reply(const hycol_moteus_address* addr, const hycol_moteus_reply* reply,
+                                  hycol_can_frame* out) {
+  if (addr == 0 || reply == 0 || out == 0) return HYCOL_CAN_ERR_ARGUMENT;
+  if (reply->mode < 0 || reply->mode > 127 || reply->fault < 0 || reply->fault > 127) return HYCOL_CAN_ERR_RANGE;
+  writer w;
+  w.len = 0u;
+  w.err = HYCOL_CAN_OK;
+  put_header(&w, kReply, HYCOL_MOTEUS_INT16, 4u, HYCOL_MOTEUS_REG_MODE);
+  put_le(&w, (uint32_t)reply->mode, 2u);
+  put_value(&w, kPosition, HYCOL_MOTEUS_INT16, reply->position, true);
+  put_value(&w, kVelocity, HYCOL_MOTEUS_INT16, reply->velocity, true);
+  put_value(&w, kTorque, HYCOL_MOTEUS_INT16, reply->torque, false);
+  put_header(&w, kReply, HYCOL_MOTEUS_INT8, 3u, HYCOL_MOTEUS_REG_VOLTAGE);
+  put_value(&w, kVoltage, HYCOL_MOTEUS_INT8, reply->voltage, false);
+  put_value(&w, kTemperature, HYCOL_MOTEUS_INT8, reply->temperature, false);
+  put(&w, (uint32_t)reply->fault);
+  return finish(&w, addr, false, out);
+}

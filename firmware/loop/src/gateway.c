@@ -36,32 +36,8 @@ static void fault(hycol_gateway* gw, uint32_t bit) {
 
 int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_model_f32* model) {
   if (gw == NULL || c == NULL || model == NULL) return HYCOL_GW_ERR_ARGUMENT;
-  if (c->motor_count == 0u || c->motor_count > HYCOL_GW_MAX_MOTORS || c->motor_count != model->joint_count ||
-      c->bus_count < 2u || c->bus_count > HYCOL_GW_MAX_BUSES || c->host_bus >= c->bus_count || c->tick_us == 0u ||
-      c->host_timeout_us == 0u || c->reply_timeout_us == 0u || c->state_period_us < c->tick_us ||
-      c->telemetry_period_us < c->tick_us || c->rearm_ticks == 0u || !is_finite(c->kd_safe) || c->kd_safe < 0.0f ||
-      !(c->damping_fraction >= 0.0f && c->damping_fraction <= 1.0f) || c->moteus_source > 0x7Fu)
-    return HYCOL_GW_ERR_CONFIG;
-  uint32_t joints_seen = 0;
-  for (uint32_t m = 0; m < c->motor_count; ++m) {
-    const hycol_gw_motor* mo = &c->motors[m];
-    if (mo->joint >= model->joint_count || (joints_seen & (1u << mo->joint)) != 0u || mo->bus >= c->bus_count ||
-        mo->bus == c->host_bus || mo->protocol > HYCOL_GW_MOTEUS || (mo->direction != 1.0f && mo->direction != -1.0f) ||
-        !is_finite(mo->zero_offset) || !is_finite(mo->gear_ratio) || !(mo->gear_ratio > 0.0f) ||
-        !is_finite(mo->torque_limit) || !(mo->torque_limit > 0.0f) || mo->period_us < c->tick_us)
-      return HYCOL_GW_ERR_CONFIG;
-    if (mo->protocol == HYCOL_GW_MOTEUS &&
-        (mo->id > 0x7Fu || !is_finite(mo->moteus_kp) || !(mo->moteus_kp > 0.0f) || !is_finite(mo->moteus_kd) ||
-         !(mo->moteus_kd > 0.0f)))
-      return HYCOL_GW_ERR_CONFIG;
-    if (mo->protocol == HYCOL_GW_MIT && (mo->id == 0u || !(mo->mit.p_max > mo->mit.p_min) ||
-                                         !(mo->mit.v_max > mo->mit.v_min) || !(mo->mit.t_max > mo->mit.t_min) ||
-                                         !(mo->mit.kp_max > 0.0f) || !(mo->mit.kd_max > 0.0f)))
-      return HYCOL_GW_ERR_CONFIG;
-    joints_seen |= 1u << mo->joint;
-    for (uint32_t k = 0; k < m; ++k)
-      if (c->motors[k].bus == mo->bus && c->motors[k].id == mo->id) return HYCOL_GW_ERR_CONFIG;
-  }
+  const int32_t checked = hycol_gw_config_check(c, model->joint_count);
+  if (checked != 0) return checked;
   memset(gw, 0, sizeof *gw);
   gw->config = c;
   gw->model = model;
@@ -235,7 +211,7 @@ static void step_state(hycol_gateway* gw, uint64_t now) {
   gw->pending_flags = 0;
   switch (gw->state) {
     case HYCOL_GW_BOOT:
-      if (hycol_model_f32_check(gw->model) == HYCOL_OK) {
+      if (hycol_model_f32_check(gw->model) == HYCOL_OK && hycol_gw_config_verify(gw->config, gw->model) == 0) {
         gw->state = HYCOL_GW_WAIT_DRIVERS;
       } else {
         gw->state = HYCOL_GW_SAFE;

@@ -5,6 +5,8 @@
 //   <name>_info.c          hycol_<name>_info (name, version, hash, CRC-32s)
 //   <name>_f32.c           hycol_<name>_f32 (float tables)
 //   <name>_q.c             hycol_<name>_q (fixed-point tables)
+// and, when the robot config has a `can:` section, the gateway's
+// configuration (gateway_c_writer.hpp).
 // Contents only: the caller writes them (all or nothing). Same description,
 // same bytes: no time stamps, no absolute paths.
 #pragma once
@@ -21,6 +23,7 @@ struct SafetyModelDescription;
 struct GeneratedSources {
   std::vector<std::pair<std::string, std::string>> files;  // file name -> content
   std::uint32_t crc32_f32 = 0, crc32_q = 0;
+  std::uint32_t crc32_gateway = 0;  // 0 without a can: section
 };
 
 // Throws InputError when a value does not fit its fixed-point table (see

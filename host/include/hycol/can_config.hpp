@@ -95,12 +95,14 @@ struct CanConfig {
   std::vector<CanMotor> motors;
   double driver_reply_us = 0;  // timeouts.driver_reply_us: a joint state older than this trips the gateway
   double host_stream_ms = 0;   // timeouts.host_stream_ms: the gateway's deadline for the host's commands
+  double max_extrapolation_us = 0;  // timeouts.max_extrapolation_us (default driver_reply_us): q + v·age stops growing
   int driver_reply_line = 0;
   double telemetry_hz = 0;
   int telemetry_line = 0;
   std::optional<double> kd_safe;           // safe.kd_safe: MIT damping in the safe state, N·m·s/rad at the joint
   std::optional<double> damping_fraction;  // safe.damping_fraction: moteus kp and kd scales in the safe state
   int rearm_ticks = 0;                     // clean 100 µs ticks before the gateway leaves the safe state
+  int moteus_source = 0;                   // moteus_source: the gateway's source id in moteus frames (0..127)
 
   int motors_line = 0;  // of `motors`
 

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,10 @@ struct SafetyModelDescription {
   std::vector<std::string> torque_limit_source;    // per joint: "safety.torque_limit...", "URDF effort"
   std::vector<SafetyInput> inputs;                 // what content_hash covers, in hash order
   std::string content_hash;                        // 16 hex digits
+  // The robot config's `can:` section and its bus plan, when it has one: the
+  // gateway's configuration (hycol_<name>_gateway), under the same hash.
+  std::optional<CanConfig> can;
+  CanPlan can_plan;
 
   // Capsule pairs, then joint-space pairs.
   std::vector<std::string> pair_names() const;

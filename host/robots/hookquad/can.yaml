@@ -1,6 +1,7 @@
 # hookquad's CAN buses for the torque-safety gateway (docs/can.md): the can:
-# section of robot.yaml, kept in its own file (robot.yaml will name it with
-# `can: can.yaml`; until then: hycol busplan robot.yaml --can can.yaml).
+# section of robot.yaml, kept in its own file (robot.yaml names it: `can: can.yaml`).
+# `hycol busplan robot.yaml` prints its bus plan; `hycol generate` writes it
+# into the gateway's configuration beside the model tables.
 #
 # MIT mode (mini-cheetah drivers) on two classic 1 Mbit/s buses, front legs
 # on can0 and hind legs on can1, 6 motors each; the host link on a CAN FD

@@ -1,6 +1,7 @@
 # Solo-12's CAN buses for the torque-safety gateway (docs/can.md): the can:
-# section of robot.yaml, kept in its own file (robot.yaml will name it with
-# `can: can.yaml`; until then: hycol busplan robot.yaml --can can.yaml).
+# section of robot.yaml, kept in its own file (robot.yaml names it: `can: can.yaml`).
+# `hycol busplan robot.yaml` prints its bus plan; `hycol generate` writes it
+# into the gateway's configuration beside the model tables.
 #
 # The real Solo-12 has no CAN: its ODRI master board talks SPI to dual-motor
 # micro-driver boards. This plan assumes moteus drives (CAN FD, 1 Mbit/s

@@ -43,3 +43,5 @@ safety:
   capsule: {d0: 0.02, ke: 100.0, kv: 1.0}
   joint_space: {d0: 0.2, ke: 2.0, kv: 0.05, offset: certified}
   torque_limit: 2.7
+# The torque-safety gateway's CAN buses and motor drivers (docs/can.md).
+can: can.yaml

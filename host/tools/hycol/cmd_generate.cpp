@@ -1,7 +1,8 @@
 // hycol generate ROBOT -o DIR [--models DIR] [--pairs FILE]
 // Writes the robot's hybrid collision model as C sources for the firmware
 // (docs/generate.md): DIR/hycol_model_<name>.h, <name>_info.c, <name>_f32.c,
-// <name>_q.c. Every check runs before the first byte is written; the four
+// <name>_q.c, and with a can: section the gateway's configuration
+// hycol_gateway_<name>.h, <name>_gateway.c. Every check runs before the first byte is written; the four
 // files are then written beside their targets and only renamed over them
 // once all are complete, so an error leaves DIR as it was.
 #include <chrono>
@@ -123,6 +124,12 @@ Command register_generate(CLI::App& app) {
     std::vector<std::pair<std::string, std::string>> files;
     for (const auto& [name, content] : sources.files) files.emplace_back(args->dir + "/" + name, content);
     write_files_atomically(files);
+    // Without a can: section, a gateway configuration left from an earlier
+    // run would carry another hash: the firmware would refuse it at BOOT.
+    std::string removed;
+    if (!d.can)
+      for (const std::string& stale : {"hycol_gateway_" + d.name + ".h", d.name + "_gateway.c"})
+        if (std::filesystem::remove(args->dir + "/" + stale, ec)) removed += (removed.empty() ? "" : ", ") + stale;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("%s: %zu joints, %zu frames, %zu capsules, %zu capsule pairs, %zu joint-space pairs on %zu network(s)\n",
                 d.name.c_str(), d.joint_names.size(), d.frames.size(), d.capsules.size(), d.capsule_pairs.size(),
@@ -132,6 +139,8 @@ Command register_generate(CLI::App& app) {
     std::string written;
     for (const auto& f : sources.files) written += (written.empty() ? "" : ", ") + f.first;
     std::printf("wrote %s/{%s} in %.2f s\n", args->dir.c_str(), written.c_str(), seconds);
+    if (!removed.empty())
+      std::printf("removed %s/{%s}: no can: section, no gateway configuration\n", args->dir.c_str(), removed.c_str());
     if (args->table) print_pair_table(d);
     return 0;
   };

@@ -111,6 +111,15 @@ int32_t hycol_mit_encode_special(uint8_t motor_id, hycol_mit_special which, hyco
  * for any other 8-byte payload, HYCOL_CAN_ERR_LENGTH for other lengths. */
 int32_t hycol_mit_decode_special(const hycol_can_frame* frame, hycol_mit_special* which);
 
+/* The driver's side, for simulated drivers and tests: the reply a motor
+ * sends (reply->motor_id in byte 0, frame id 0 as the mini-cheetah's; 6 or 8
+ * bytes as ranges->reply; values clamped to the ranges and coded as the
+ * commands are) and the command it receives (HYCOL_CAN_ERR_LENGTH unless 8
+ * bytes, HYCOL_CAN_ERR_RESERVED for a special frame). */
+int32_t hycol_mit_encode_reply(const hycol_mit_ranges* ranges, const hycol_mit_reply* reply, hycol_can_frame* out);
+int32_t hycol_mit_decode_command(const hycol_mit_ranges* ranges, const hycol_can_frame* frame,
+                                 hycol_mit_command* out);
+
 /* The temperature byte read as the assumed int8 degrees Celsius. */
 int32_t hycol_mit_temperature_c(uint8_t temperature_raw);
 

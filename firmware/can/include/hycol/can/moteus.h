@@ -150,6 +150,15 @@ typedef struct {
  * cut by the frame end HYCOL_CAN_ERR_TRUNCATED. */
 int32_t hycol_moteus_decode_reply(const hycol_can_frame* frame, hycol_moteus_reply* out);
 
+/* The servo's side, for simulated drives and tests: the reply to the query
+ * of hycol_moteus_encode_query (mode, position, velocity, torque as int16;
+ * voltage, temperature, fault as int8: 16 bytes, the documented example's
+ * layout), from addr->source (the servo) to addr->destination (the host).
+ * present is ignored; a NaN position or velocity is sent as the NaN integer,
+ * any other non-finite value is refused. */
+int32_t hycol_moteus_encode_reply(const hycol_moteus_address* addr, const hycol_moteus_reply* reply,
+                                  hycol_can_frame* out);
+
 #ifdef __cplusplus
 }
 #endif

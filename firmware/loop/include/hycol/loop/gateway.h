@@ -12,8 +12,9 @@
  * library). No heap, no recursion, every loop bounded by a capacity.
  *
  * States (docs/can.md, "State machine"):
- *   BOOT          tables checked (structure, CRC-32): WAIT_DRIVERS, else SAFE
- *                 with HYCOL_GW_FAULT_TABLES latched (never re-armed).
+ *   BOOT          model tables checked (structure, CRC-32), the configuration
+ *                 verified (its CRC-32, the tables' content hash): WAIT_DRIVERS,
+ *                 else SAFE with HYCOL_GW_FAULT_TABLES latched (never re-armed).
  *   WAIT_DRIVERS  every motor is commanded as in SAFE until each has answered
  *                 within its reply timeout for rearm_ticks ticks; then ARMED
  *                 on a host command with HYCOL_HOST_ARM and no latched fault.
@@ -37,6 +38,7 @@
 #include "hycol/can/mit.h"
 #include "hycol/can/moteus.h"
 #include "hycol/loop/board.h"
+#include "hycol/loop/gateway_config.h"
 #include "hycol/loop/host_link.h"
 #include "hycol/model.h"
 
@@ -44,8 +46,6 @@
 extern "C" {
 #endif
 
-#define HYCOL_GW_MAX_MOTORS 12
-#define HYCOL_GW_MAX_BUSES 4
 #define HYCOL_GW_RX_PER_TICK 8 /* frames read per bus and tick: bounds the tick */
 /* The resolutions of the gateway's moteus position command (hycol busplan
  * counts its frame from the same initialiser): int32 position and velocity
@@ -57,11 +57,9 @@ extern "C" {
 
 typedef enum { HYCOL_GW_BOOT = 0, HYCOL_GW_WAIT_DRIVERS = 1, HYCOL_GW_ARMED = 2, HYCOL_GW_SAFE = 3 } hycol_gw_state;
 
-typedef enum { HYCOL_GW_MIT = 0, HYCOL_GW_MOTEUS = 1 } hycol_gw_protocol;
-
 /* Latched fault bits; counters per bit in hycol_gateway.fault_count. */
 enum {
-  HYCOL_GW_FAULT_TABLES = 1u << 0,        /* model tables failed their check at BOOT */
+  HYCOL_GW_FAULT_TABLES = 1u << 0,        /* tables or configuration failed their check at BOOT */
   HYCOL_GW_FAULT_HOST_TIMEOUT = 1u << 1,  /* host command older than host_timeout_us */
   HYCOL_GW_FAULT_HOST_INVALID = 1u << 2,  /* host frame malformed or out of range */
   HYCOL_GW_FAULT_REPLY_TIMEOUT = 1u << 3, /* a driver's state older than reply_timeout_us */
@@ -72,39 +70,6 @@ enum {
   HYCOL_GW_FAULT_RECEIVE = 1u << 8        /* a bus reported a receive error */
 };
 #define HYCOL_GW_FAULT_KINDS 9
-
-typedef struct {
-  uint8_t joint;    /* the model's q index */
-  uint8_t bus;      /* 0..bus_count-1, not the host bus */
-  uint8_t id;       /* MIT motor id / moteus servo id */
-  uint8_t protocol; /* hycol_gw_protocol */
-  hycol_mit_ranges mit; /* MIT: the motor model's ranges (motor side) */
-  float moteus_kp, moteus_kd; /* moteus: the drive's configured servo.pid_position kp (N·m/rev) and kd
-                                 (N·m·s/rev), motor side: the relayed scales are the host's gains over these */
-  float direction;   /* +1 or -1: joint = direction · motor / gear_ratio + zero_offset */
-  float zero_offset; /* rad */
-  float gear_ratio;  /* motor turns per joint turn, > 0 */
-  float torque_limit;   /* N·m at the joint, > 0 */
-  uint32_t period_us;   /* command period (hycol busplan) */
-} hycol_gw_motor;
-
-typedef struct {
-  uint8_t motor_count;
-  uint8_t bus_count; /* motor buses plus the host bus */
-  uint8_t host_bus;
-  uint8_t moteus_source; /* this gateway's moteus source id */
-  hycol_gw_motor motors[HYCOL_GW_MAX_MOTORS];
-  uint32_t host_command_id, host_state_id, telemetry_id;
-  uint32_t tick_us;            /* 100 */
-  uint32_t host_timeout_us;    /* host command freshness */
-  uint32_t reply_timeout_us;   /* driver state freshness */
-  uint32_t max_extrapolation_us; /* the extrapolation q + v·age stops growing past it */
-  uint32_t state_period_us;    /* host state frames */
-  uint32_t telemetry_period_us;
-  float kd_safe;          /* MIT SAFE damping, N·m·s/rad at the joint */
-  float damping_fraction; /* moteus SAFE kp and kd scale, 0..1 */
-  uint32_t rearm_ticks;
-} hycol_gw_config;
 
 typedef struct {
   float q, v, tau;       /* joint side, last reply */
@@ -142,12 +107,9 @@ typedef struct {
   uint8_t state_frame; /* which host state frame goes next */
 } hycol_gateway;
 
-/* Errors of hycol_gw_init (configuration refused; the gateway must not run). */
-#define HYCOL_GW_ERR_ARGUMENT (-1)
-#define HYCOL_GW_ERR_CONFIG (-2)
-
-/* Checks the configuration (counts, indices, ranges, a joint per motor, ids
- * unique per bus) and resets `gw` to BOOT. */
+/* Checks the configuration (hycol_gw_config_check against the model's joint
+ * count) and resets `gw` to BOOT: 0, HYCOL_GW_ERR_ARGUMENT or
+ * HYCOL_GW_ERR_CONFIG. */
 int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* config, const hycol_model_f32* model);
 
 /* One tick at board->now_us(). */

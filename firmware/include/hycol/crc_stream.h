@@ -1,5 +1,7 @@
-/* Private: feeding the canonical serialisation of model.h to the CRC-32.
- * Shared by model_f32.c and model_q.c. */
+/* Feeding a canonical serialisation to the CRC-32: little-endian integers,
+ * floats as their IEEE-754 bits, strings with their terminating 0. Shared by
+ * the model tables (model_f32.c, model_q.c, model.h) and the gateway's
+ * configuration (firmware/loop, gateway_config.h). */
 #ifndef HYCOL_CRC_STREAM_H
 #define HYCOL_CRC_STREAM_H
 
@@ -19,6 +21,12 @@ static inline uint32_t crc_u32(uint32_t crc, uint32_t v) {
   const uint8_t b[4] = {(uint8_t)(v & 0xFFu), (uint8_t)((v >> 8) & 0xFFu), (uint8_t)((v >> 16) & 0xFFu),
                         (uint8_t)(v >> 24)};
   return hycol_crc32_update(crc, b, 4u);
+}
+
+static inline uint32_t crc_f32(uint32_t crc, float v) {
+  uint32_t bits;
+  memcpy(&bits, &v, sizeof bits);
+  return crc_u32(crc, bits);
 }
 
 static inline uint32_t crc_i32s(uint32_t crc, const int32_t* v, uint32_t count) {

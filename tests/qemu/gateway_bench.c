@@ -1,0 +1,296 @@
+/* The gateway's tick under QEMU (boards/qemu-mps2): instructions per tick of
+ * the loop itself (everything but the model) and of the whole tick, on the
+ * generated gateway configuration and model of one robot.
+ *
+ * Built per robot with a gateway configuration by tests/qemu/CMakeLists.txt:
+ *   HYCOL_BENCH_ROBOT=<name>   hycol_<name>_gateway, hycol_<name>_f32
+ *   HYCOL_BENCH_HEADER="hycol_gateway_<name>.h"
+ *
+ * The world around the gateway runs between ticks, outside the counts: each
+ * driver answers every command it is sent (MIT or moteus) with a joint
+ * position that sweeps its leg back and forth, the controller streams its
+ * two command frames every host period (the state period) asking to arm.
+ * Phases (docs/performance.md):
+ *   boot     until ARMED (rearm_ticks of clean replies);
+ *   armed    TICKS ticks of that traffic: typical (mean) and worst (max);
+ *   busy     the same, but every motor bus also receives its full per-tick
+ *            bound (HYCOL_GW_RX_PER_TICK frames), the host frames, state
+ *            frames and telemetry all in one tick: the tick's upper bound.
+ * The loop's share of a tick is the tick minus one model evaluation on the
+ * same inputs (the extrapolated state the tick evaluated), counted right
+ * after it. Prints a GATEWAY line per phase; exits 1 when the loop's worst
+ * exceeds LOOP_BUDGET instructions or the gateway faults. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "hycol/loop/gateway.h"
+#include "qemu_mps2/board.h"
+#include HYCOL_BENCH_HEADER
+
+#define CAT3_(a, b, c) a##b##c
+#define CAT3(a, b, c) CAT3_(a, b, c)
+#define STR_(x) #x
+#define STR(x) STR_(x)
+#define CONFIG CAT3(hycol_, HYCOL_BENCH_ROBOT, _gateway)
+#define MODEL CAT3(hycol_, HYCOL_BENCH_ROBOT, _f32)
+
+#ifndef HYCOL_BENCH_TICKS /* the profiling build counts fewer: its trace holds every block */
+#define HYCOL_BENCH_TICKS 4000u
+#endif
+#ifndef HYCOL_BENCH_BUSY_TICKS
+#define HYCOL_BENCH_BUSY_TICKS 200u
+#endif
+#define TICKS HYCOL_BENCH_TICKS
+#define BUSY_TICKS HYCOL_BENCH_BUSY_TICKS
+#define LOOP_BUDGET 2000u /* issue #7: the loop adds at most 2,000 Cortex-M4F instructions per tick */
+#define QUEUE 32u
+#define SENT_MAX 8u
+
+typedef struct {
+  hycol_can_frame frame[QUEUE];
+  uint32_t head, count;
+} queue;
+
+typedef struct {
+  uint64_t now;
+  queue rx[HYCOL_GW_MAX_BUSES];
+  hycol_can_frame sent[HYCOL_GW_MAX_BUSES][SENT_MAX];
+  uint32_t sent_count[HYCOL_GW_MAX_BUSES];
+  uint32_t overflow;
+} bench_board;
+
+static void push(bench_board* b, uint8_t bus, const hycol_can_frame* f) {
+  queue* q = &b->rx[bus];
+  if (q->count == QUEUE) {
+    ++b->overflow;
+    return;
+  }
+  q->frame[(q->head + q->count) % QUEUE] = *f;
+  ++q->count;
+}
+
+static int32_t board_send(void* context, uint8_t bus, const hycol_can_frame* frame) {
+  bench_board* b = (bench_board*)context;
+  if (b->sent_count[bus] == SENT_MAX) return HYCOL_BOARD_BUSY;
+  b->sent[bus][b->sent_count[bus]++] = *frame;
+  return 0;
+}
+
+static int32_t board_receive(void* context, uint8_t bus, hycol_can_frame* frame) {
+  queue* q = &((bench_board*)context)->rx[bus];
+  if (q->count == 0u) return 0;
+  *frame = q->frame[q->head];
+  q->head = (q->head + 1u) % QUEUE;
+  --q->count;
+  return 1;
+}
+
+static uint64_t board_now(void* context) { return ((bench_board*)context)->now; }
+static void board_kick(void* context) { (void)context; }
+static void board_led(void* context, bool on) {
+  (void)context;
+  (void)on;
+}
+
+/* Phase marks for tests/qemu/profile.py (target profile-gateway-<name>):
+ * 1 armed, 2 busy, 0 end of a phase. */
+volatile uint32_t profile_phase;
+__attribute__((noinline)) void profile_mark(uint32_t phase);
+__attribute__((noinline)) void profile_mark(uint32_t phase) { profile_phase = phase; }
+
+static bench_board world;
+static hycol_gateway gw;
+static hycol_data_f32 scratch;
+static const hycol_board board = {&world, board_send, board_receive, board_now, board_kick, board_led};
+
+/* The joint positions the drivers report: each joint sweeps ±0.6 rad. */
+static float joint_q(uint32_t joint, uint32_t tick) {
+  const float phase = (float)(tick % 2000u) / 2000.0f * 6.2831853f + (float)joint;
+  return 0.6f * sinf(phase);
+}
+
+static int32_t motor_of(uint8_t bus, uint32_t id) {
+  const hycol_gw_config* c = &CONFIG;
+  for (uint32_t m = 0; m < c->motor_count; ++m)
+    if (c->motors[m].bus == bus && c->motors[m].id == id) return (int32_t)m;
+  return -1;
+}
+
+/* The reply of motor m at tick `tick`, motor side. */
+static bool reply_of(uint32_t m, uint32_t tick, hycol_can_frame* f) {
+  const hycol_gw_config* c = &CONFIG;
+  const hycol_gw_motor* mo = &c->motors[m];
+  const float q = joint_q(mo->joint, tick);
+  const float theta = mo->direction * (q - mo->zero_offset) * mo->gear_ratio;
+  if (mo->protocol == HYCOL_GW_MIT) {
+    hycol_mit_reply r;
+    memset(&r, 0, sizeof r);
+    r.motor_id = mo->id;
+    r.position = theta;
+    return hycol_mit_encode_reply(&mo->mit, &r, f) == HYCOL_CAN_OK;
+  }
+  hycol_moteus_reply r;
+  memset(&r, 0, sizeof r);
+  r.mode = HYCOL_MOTEUS_MODE_POSITION;
+  r.position = theta / 6.2831853f;
+  r.voltage = 24.0f;
+  r.temperature = 30.0f;
+  const hycol_moteus_address addr = {mo->id, c->moteus_source, 0u};
+  return hycol_moteus_encode_reply(&addr, &r, f) == HYCOL_CAN_OK;
+}
+
+/* Drivers answer what the gateway sent during the last tick. */
+static void drivers_answer(uint32_t tick) {
+  const hycol_gw_config* c = &CONFIG;
+  for (uint8_t bus = 0; bus < c->bus_count; ++bus) {
+    if (bus == c->host_bus) continue;
+    for (uint32_t k = 0; k < world.sent_count[bus]; ++k) {
+      const hycol_can_frame* f = &world.sent[bus][k];
+      const uint32_t id = (f->flags & HYCOL_CAN_FD) != 0u ? (f->id & 0x7Fu) : f->id;
+      const int32_t m = motor_of(bus, id);
+      hycol_can_frame r;
+      if (m >= 0 && reply_of((uint32_t)m, tick, &r)) push(&world, bus, &r);
+    }
+  }
+}
+
+static void host_commands(uint8_t flags) {
+  const hycol_gw_config* c = &CONFIG;
+  for (uint8_t first = 0; first < c->motor_count; first = (uint8_t)(first + HYCOL_HOST_JOINTS_PER_FRAME)) {
+    hycol_host_command cmd;
+    memset(&cmd, 0, sizeof cmd);
+    cmd.first = first;
+    const uint32_t left = (uint32_t)c->motor_count - first;
+    cmd.count = (uint8_t)(left < HYCOL_HOST_JOINTS_PER_FRAME ? left : HYCOL_HOST_JOINTS_PER_FRAME);
+    cmd.flags = flags;
+    for (uint32_t k = 0; k < cmd.count; ++k) {
+      cmd.joint[k].kp = 2.0f;
+      cmd.joint[k].kd = 0.05f;
+      cmd.joint[k].tau = 0.1f;
+    }
+    hycol_can_frame f;
+    if (hycol_host_encode_command(&cmd, c->host_command_id, &f) == HYCOL_CAN_OK) push(&world, c->host_bus, &f);
+  }
+}
+
+typedef struct {
+  uint64_t loop_sum, tick_sum, model_sum;
+  uint32_t loop_max, tick_max, model_max, ticks;
+} stats;
+
+static void measure_tick(stats* s) {
+  for (uint32_t bus = 0; bus < HYCOL_GW_MAX_BUSES; ++bus) world.sent_count[bus] = 0u;
+  const uint64_t t0 = board_icount();
+  hycol_gw_tick(&gw, &board);
+  const uint64_t t1 = board_icount();
+  uint32_t model = 0;
+  if (gw.model_evaluated) {
+    const uint64_t m0 = board_icount();
+    (void)hycol_evaluate_f32(&MODEL, &scratch, gw.q_hat, gw.v_hat);
+    const uint64_t m1 = board_icount();
+    model = (uint32_t)(m1 - m0);
+  }
+  const uint32_t tick = (uint32_t)(t1 - t0);
+  const uint32_t loop = tick > model ? tick - model : 0u;
+  s->loop_sum += loop;
+  s->tick_sum += tick;
+  s->model_sum += model;
+  if (loop > s->loop_max) s->loop_max = loop;
+  if (tick > s->tick_max) s->tick_max = tick;
+  if (model > s->model_max) s->model_max = model;
+  ++s->ticks;
+}
+
+static void print(const char* phase, const stats* s) {
+  printf("GATEWAY %s %s ticks=%u loop mean=%u max=%u  model mean=%u max=%u  tick mean=%u max=%u (%s)\n",
+         STR(HYCOL_BENCH_ROBOT), phase, (unsigned)s->ticks, (unsigned)(s->loop_sum / s->ticks),
+         (unsigned)s->loop_max, (unsigned)(s->model_sum / s->ticks), (unsigned)s->model_max,
+         (unsigned)(s->tick_sum / s->ticks), (unsigned)s->tick_max, s->loop_max <= LOOP_BUDGET ? "within" : "OVER");
+}
+
+int main(void) {
+  board_icount_init();
+  const hycol_gw_config* c = &CONFIG;
+  if (hycol_gw_init(&gw, c, &MODEL) != 0) {
+    printf("FAIL: hycol_gw_init refused the generated configuration\n");
+    board_exit(1);
+  }
+  hycol_data_f32_init(&scratch);
+  const uint32_t host_period_ticks = c->state_period_us / c->tick_us;
+  uint32_t tick = 0;
+  stats boot, armed, busy;
+  memset(&boot, 0, sizeof boot);
+  memset(&armed, 0, sizeof armed);
+  memset(&busy, 0, sizeof busy);
+
+  /* boot: every driver answers; the controller asks to arm. */
+  const uint32_t boot_limit = c->rearm_ticks + 200u;
+  while (gw.state != HYCOL_GW_ARMED && tick < boot_limit) {
+    if (tick % host_period_ticks == 0u) host_commands(HYCOL_HOST_ARM);
+    measure_tick(&boot);
+    world.now += c->tick_us;
+    drivers_answer(++tick);
+  }
+  if (gw.state != HYCOL_GW_ARMED) {
+    printf("FAIL: not armed after %u ticks (state %u, faults 0x%x)\n", (unsigned)tick, (unsigned)gw.state,
+           (unsigned)gw.latched);
+    board_exit(1);
+  }
+  print("boot", &boot);
+
+  /* armed: the streaming traffic. */
+  profile_mark(1u);
+  for (uint32_t k = 0; k < TICKS; ++k) {
+    if (tick % host_period_ticks == 0u) host_commands(0u);
+    measure_tick(&armed);
+    world.now += c->tick_us;
+    drivers_answer(++tick);
+  }
+  profile_mark(0u);
+  print("armed", &armed);
+
+  /* busy: every bus at its per-tick bound, every host frame due. */
+  profile_mark(2u);
+  for (uint32_t k = 0; k < BUSY_TICKS; ++k) {
+    host_commands(0u);
+    for (uint8_t bus = 0; bus < c->bus_count; ++bus) {
+      if (bus == c->host_bus) continue;
+      for (uint32_t k2 = 0; k2 < 4u * c->motor_count && world.rx[bus].count < HYCOL_GW_RX_PER_TICK; ++k2) {
+        const uint32_t m = k2 % c->motor_count;
+        hycol_can_frame r;
+        if (c->motors[m].bus == bus && reply_of(m, tick, &r)) push(&world, bus, &r);
+      }
+    }
+    gw.next_state_us = world.now; /* state frames and telemetry due in this tick */
+    gw.next_telemetry_us = world.now;
+    measure_tick(&busy);
+    world.now += c->tick_us;
+    drivers_answer(++tick);
+    for (uint8_t bus = 0; bus < c->bus_count; ++bus) { /* what the tick left unread stays bounded */
+      while (world.rx[bus].count > HYCOL_GW_RX_PER_TICK) {
+        hycol_can_frame f;
+        (void)board_receive(&world, bus, &f);
+      }
+    }
+  }
+  profile_mark(0u);
+  print("busy", &busy);
+
+  bool ok = true;
+  if (gw.state != HYCOL_GW_ARMED || gw.latched != 0u) {
+    printf("FAIL: the gateway left ARMED (state %u, faults 0x%x)\n", (unsigned)gw.state, (unsigned)gw.latched);
+    ok = false;
+  }
+  if (armed.loop_max > LOOP_BUDGET || busy.loop_max > LOOP_BUDGET) {
+    printf("FAIL: the loop's worst tick exceeds %u instructions\n", LOOP_BUDGET);
+    ok = false;
+  }
+  printf("SUMMARY gateway %s loop armed mean=%u max=%u busy max=%u budget=%u; tick with model armed max=%u busy max=%u\n",
+         STR(HYCOL_BENCH_ROBOT), (unsigned)(armed.loop_sum / armed.ticks), (unsigned)armed.loop_max,
+         (unsigned)busy.loop_max, LOOP_BUDGET, (unsigned)armed.tick_max, (unsigned)busy.tick_max);
+#ifdef HYCOL_BENCH_PROFILE
+  ok = true; /* the profile is wanted most when the budget is not met */
+#endif
+  board_exit(ok ? 0 : 1);
+}
