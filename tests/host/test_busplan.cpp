@@ -583,6 +583,9 @@ TEST(CanConfigErrors, EachOneLineNamingTheField) {
       {replace(text, "rearm_ticks: 1000", "rearm_ticks: 1.5"), "rearm_ticks", "can.rearm_ticks",
        "expected a non-negative integer"},
       {text + "colour: red\n", "colour", "can.colour", "unknown key"},
+      {text + "moteus_source: 3\n", "moteus_source", "can.moteus_source", "no motor speaks moteus"},
+      {replace(text, "  host_stream_ms: 5 ", "  max_extrapolation_us: 6000\n  host_stream_ms: 5 "), "max_extrapolation_us",
+       "can.timeouts.max_extrapolation_us", "6000 µs exceeds can.timeouts.driver_reply_us (5000 µs)"},
       {replace(text, "telemetry_hz: 100\n", ""), "", "can.telemetry_hz", "required key is missing"},
   };
   for (const Case& c : cases) {

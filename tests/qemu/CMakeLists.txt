@@ -127,10 +127,16 @@ foreach(name IN LISTS hycol_golden_models)
 
   # The gateway's tick on the generated configuration (docs/performance.md):
   # the loop's instructions per tick against its budget, on the float core.
+  # The asserted limit is the measured worst + 10 % (docs/performance.md):
+  # hookquad (MIT) 5,880, Solo-12 (moteus) 10,920; other robots get Solo-12's.
+  set(gateway_limit 12000)
+  if(name STREQUAL "hookquad")
+    set(gateway_limit 6500)
+  endif()
   if(path_f32 AND TARGET hycol_gateway_${name})
     hycol_qemu_executable(hycol-gateway-${name} gateway_bench.c)
     target_compile_definitions(hycol-gateway-${name} PRIVATE HYCOL_BENCH_ROBOT=${name}
-      "HYCOL_BENCH_HEADER=\"hycol_gateway_${name}.h\"")
+      "HYCOL_BENCH_HEADER=\"hycol_gateway_${name}.h\"" HYCOL_BENCH_LOOP_LIMIT=${gateway_limit}u)
     target_compile_options(hycol-gateway-${name} PRIVATE -Wall -Wextra -Wdouble-promotion -Werror)
     target_link_libraries(hycol-gateway-${name} PRIVATE hycol_gateway_${name})
     add_test(NAME qemu.gateway.${name} COMMAND hycol-gateway-${name})

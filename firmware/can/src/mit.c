@@ -19,11 +19,15 @@ static const uint32_t kMax12 = 4095u;
  * without libm. */
 static int is_finite(float x) { return x >= -FLT_MAX && x <= FLT_MAX; }
 
-static int span_ok(float lo, float hi) { return is_finite(lo) && is_finite(hi) && lo < hi && is_finite(hi - lo); }
+/* Range ends within ±1e30: finite, and so is their difference. Three
+ * comparisons per range (NaN fails each), cheap enough to check the ranges
+ * on every frame (the gateway encodes and decodes them every tick). */
+#define END_MAX 1e30f
+static int span_ok(float lo, float hi) { return lo > -END_MAX && hi < END_MAX && lo < hi; }
 
 static int ranges_ok(const hycol_mit_ranges* r) {
-  return r != 0 && span_ok(r->p_min, r->p_max) && span_ok(r->v_min, r->v_max) && span_ok(0.0f, r->kp_max) &&
-         span_ok(0.0f, r->kd_max) && span_ok(r->t_min, r->t_max) &&
+  return r != 0 && span_ok(r->p_min, r->p_max) && span_ok(r->v_min, r->v_max) && r->kp_max > 0.0f &&
+         r->kp_max < END_MAX && r->kd_max > 0.0f && r->kd_max < END_MAX && span_ok(r->t_min, r->t_max) &&
          (r->reply == HYCOL_MIT_REPLY_6 || r->reply == HYCOL_MIT_REPLY_8);
 }
 

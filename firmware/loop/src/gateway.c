@@ -43,6 +43,10 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
   gw->model = model;
   gw->state = HYCOL_GW_BOOT;
   hycol_data_f32_init(&gw->data);
+  for (uint32_t m = 0; m < c->motor_count; ++m) {
+    const uint8_t bus = c->motors[m].bus;
+    gw->bus_motor[bus][gw->bus_motor_count[bus]++] = (uint8_t)m;
+  }
   return 0;
 }
 
@@ -73,9 +77,8 @@ static void store_state(hycol_gateway* gw, const hycol_gw_motor* mo, float q_m, 
 static void receive_motor(hycol_gateway* gw, uint8_t bus, const hycol_can_frame* f, uint64_t now) {
   const hycol_gw_config* c = gw->config;
   const bool fd = (f->flags & HYCOL_CAN_FD) != 0u;
-  for (uint32_t m = 0; m < c->motor_count; ++m) {
-    const hycol_gw_motor* mo = &c->motors[m];
-    if (mo->bus != bus) continue;
+  for (uint32_t k = 0; k < gw->bus_motor_count[bus]; ++k) {
+    const hycol_gw_motor* mo = &c->motors[gw->bus_motor[bus][k]];
     if (mo->protocol == HYCOL_GW_MIT && !fd && f->len >= 1u && f->data[0] == mo->id) {
       hycol_mit_reply r;
       if (hycol_mit_decode_reply(&mo->mit, mo->id, f, &r) != HYCOL_CAN_OK) {
@@ -145,27 +148,28 @@ static void receive_all(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
 
 /* ---------------------------------------------------- freshness and model */
 
-static bool state_fresh(const hycol_gateway* gw, uint32_t joint, uint64_t now) {
-  const hycol_gw_joint_state* s = &gw->joint[joint];
-  return s->seen && now - s->time_us <= gw->config->reply_timeout_us;
-}
-
-static bool command_fresh(const hycol_gateway* gw, uint32_t joint, uint64_t now) {
-  return gw->command_seen[joint] && now - gw->command_time_us[joint] <= gw->config->host_timeout_us;
-}
-
-/* Freshness counters, and the timeouts that trip an armed gateway. */
+/* Freshness and ages of every joint's state and command for this tick, and
+ * the timeouts that trip an armed gateway. */
 static void check_timeouts(hycol_gateway* gw, uint64_t now) {
+  const hycol_gw_config* c = gw->config;
+  const uint32_t joints = c->motor_count, max_age = c->max_extrapolation_us;
+  const uint64_t reply_timeout = c->reply_timeout_us, host_timeout = c->host_timeout_us;
   bool reply_lost = false, host_lost = false;
-  for (uint32_t j = 0; j < gw->config->motor_count; ++j) {
+  for (uint32_t j = 0; j < joints; ++j) {
     hycol_gw_joint_state* s = &gw->joint[j];
-    if (state_fresh(gw, j, now)) {
+    const uint64_t age = now - s->time_us;
+    const bool ok = s->seen && age <= reply_timeout;
+    gw->state_age_us[j] = age > max_age ? max_age : (uint32_t)age;
+    gw->state_ok[j] = ok;
+    if (ok) {
       if (s->fresh_ticks < 0xFFFFFFFFu) ++s->fresh_ticks;
     } else {
       s->fresh_ticks = 0;
       reply_lost = true;
     }
-    if (!command_fresh(gw, j, now)) host_lost = true;
+    const bool command = gw->command_seen[j] && now - gw->command_time_us[j] <= host_timeout;
+    gw->command_ok[j] = command;
+    host_lost = host_lost || !command;
   }
   if (gw->state == HYCOL_GW_ARMED && reply_lost) fault(gw, HYCOL_GW_FAULT_REPLY_TIMEOUT);
   if (gw->state == HYCOL_GW_ARMED && host_lost) fault(gw, HYCOL_GW_FAULT_HOST_TIMEOUT);
@@ -173,19 +177,17 @@ static void check_timeouts(hycol_gateway* gw, uint64_t now) {
 
 /* q + v·age on the latest states (age capped), then τ_safety. A joint never
  * heard from leaves the model unevaluated: τ_safety = 0. */
-static void evaluate_model(hycol_gateway* gw, uint64_t now) {
+static void evaluate_model(hycol_gateway* gw) {
   const hycol_gw_config* c = gw->config;
   bool all_seen = true;
   for (uint32_t j = 0; j < c->motor_count; ++j) {
     const hycol_gw_joint_state* s = &gw->joint[j];
-    uint64_t age = now - s->time_us;
-    if (age > c->max_extrapolation_us) age = c->max_extrapolation_us;
-    const bool fresh = state_fresh(gw, j, now);
-    gw->q_hat[j] = fresh ? s->q + s->v * (float)age * 1e-6f : s->q;
+    const bool fresh = gw->state_ok[j];
+    gw->q_hat[j] = fresh ? s->q + s->v * (float)gw->state_age_us[j] * 1e-6f : s->q;
     gw->v_hat[j] = fresh ? s->v : 0.0f;
+    gw->tau_safety[j] = 0.0f;
     if (!s->seen) all_seen = false;
   }
-  for (uint32_t j = 0; j < c->motor_count; ++j) gw->tau_safety[j] = 0.0f;
   gw->model_evaluated = false;
   if (!all_seen) return;
   if (hycol_evaluate_f32(gw->model, &gw->data, gw->q_hat, gw->v_hat) != HYCOL_OK) {
@@ -199,14 +201,14 @@ static void evaluate_model(hycol_gateway* gw, uint64_t now) {
 
 /* ------------------------------------------------------------ state machine */
 
-static bool ready_to_arm(const hycol_gateway* gw, uint64_t now) {
+static bool ready_to_arm(const hycol_gateway* gw) {
   if (gw->latched != 0u) return false;
   for (uint32_t j = 0; j < gw->config->motor_count; ++j)
-    if (gw->joint[j].fresh_ticks < gw->config->rearm_ticks || !command_fresh(gw, j, now)) return false;
+    if (gw->joint[j].fresh_ticks < gw->config->rearm_ticks || !gw->command_ok[j]) return false;
   return true;
 }
 
-static void step_state(hycol_gateway* gw, uint64_t now) {
+static void step_state(hycol_gateway* gw) {
   const uint8_t flags = gw->pending_flags;
   gw->pending_flags = 0;
   switch (gw->state) {
@@ -219,7 +221,7 @@ static void step_state(hycol_gateway* gw, uint64_t now) {
       }
       break;
     case HYCOL_GW_WAIT_DRIVERS:
-      if ((flags & HYCOL_HOST_ARM) != 0u && ready_to_arm(gw, now)) gw->state = HYCOL_GW_ARMED;
+      if ((flags & HYCOL_HOST_ARM) != 0u && ready_to_arm(gw)) gw->state = HYCOL_GW_ARMED;
       break;
     case HYCOL_GW_ARMED:
       break;
@@ -228,7 +230,7 @@ static void step_state(hycol_gateway* gw, uint64_t now) {
        * while their cause lasts (they are checked only when armed, so the
        * re-arm condition below checks freshness itself). */
       if ((flags & HYCOL_HOST_CLEAR_FAULTS) != 0u) gw->latched &= HYCOL_GW_FAULT_TABLES;
-      if ((flags & HYCOL_HOST_ARM) != 0u && ready_to_arm(gw, now)) gw->state = HYCOL_GW_ARMED;
+      if ((flags & HYCOL_HOST_ARM) != 0u && ready_to_arm(gw)) gw->state = HYCOL_GW_ARMED;
       break;
     default:
       gw->state = HYCOL_GW_SAFE;
@@ -244,12 +246,12 @@ typedef struct {
   bool stop;               /* the protocol's stop */
 } joint_command;
 
-static joint_command command_for(const hycol_gateway* gw, uint32_t m, uint64_t now) {
+static joint_command command_for(const hycol_gateway* gw, uint32_t m) {
   const hycol_gw_config* c = gw->config;
   const hycol_gw_motor* mo = &c->motors[m];
   const uint32_t j = mo->joint;
   joint_command out = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, false, false};
-  if (gw->state == HYCOL_GW_BOOT || !state_fresh(gw, j, now)) {
+  if (gw->state == HYCOL_GW_BOOT || !gw->state_ok[j]) {
     out.stop = true;
     return out;
   }
@@ -332,10 +334,12 @@ static void send_motors(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
   const hycol_gw_config* c = gw->config;
   for (uint8_t bus = 0; bus < c->bus_count; ++bus) {
     if (bus == c->host_bus) continue;
-    for (uint32_t k = 0; k < c->motor_count; ++k) {
-      const uint32_t m = ((uint32_t)gw->next_motor[bus] + k) % c->motor_count;
-      if (c->motors[m].bus != bus || gw->next_send_us[m] > now) continue;
-      const joint_command jc = command_for(gw, m, now);
+    const uint32_t count = gw->bus_motor_count[bus];
+    uint32_t slot = gw->next_slot[bus];
+    for (uint32_t k = 0; k < count; ++k, slot = slot + 1u < count ? slot + 1u : 0u) {
+      const uint32_t m = gw->bus_motor[bus][slot];
+      if (gw->next_send_us[m] > now) continue;
+      const joint_command jc = command_for(gw, m);
       hycol_can_frame f;
       const int32_t r = c->motors[m].protocol == HYCOL_GW_MIT ? encode_mit(gw, m, &jc, &f) : encode_moteus(gw, m, &jc, &f);
       if (r != HYCOL_CAN_OK) {
@@ -347,15 +351,16 @@ static void send_motors(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
         send(gw, b, bus, &f);
       }
       gw->next_send_us[m] = now + c->motors[m].period_us;
-      gw->next_motor[bus] = (uint8_t)((m + 1u) % c->motor_count);
+      gw->next_slot[bus] = (uint8_t)(slot + 1u < count ? slot + 1u : 0u);
       break;
     }
   }
 }
 
-static void send_host_state(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
+/* True when it sent a frame. */
+static bool send_host_state(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
   const hycol_gw_config* c = gw->config;
-  if (now < gw->next_state_us) return;
+  if (now < gw->next_state_us) return false;
   const uint32_t frames = ((uint32_t)c->motor_count + HYCOL_HOST_JOINTS_PER_FRAME - 1u) / HYCOL_HOST_JOINTS_PER_FRAME;
   const uint32_t first = (uint32_t)gw->state_frame * HYCOL_HOST_JOINTS_PER_FRAME;
   hycol_host_state s;
@@ -380,6 +385,7 @@ static void send_host_state(hycol_gateway* gw, const hycol_board* b, uint64_t no
   send(gw, b, c->host_bus, &f);
   gw->state_frame = (uint8_t)((gw->state_frame + 1u) % frames);
   gw->next_state_us = now + c->state_period_us / frames;
+  return true;
 }
 
 /* Telemetry (docs/can.md): state, faults, counters, and per class the
@@ -425,11 +431,13 @@ void hycol_gw_tick(hycol_gateway* gw, const hycol_board* b) {
   ++gw->ticks;
   receive_all(gw, b, now);
   check_timeouts(gw, now);
-  evaluate_model(gw, now);
-  step_state(gw, now);
+  evaluate_model(gw);
+  step_state(gw);
   send_motors(gw, b, now);
-  send_host_state(gw, b, now);
-  send_telemetry(gw, b, now);
+  /* One frame on the host bus per tick: a 64-byte FD frame takes longer
+   * than a tick (about 140 µs at 1 / 5 Mbit/s), so a second would only queue.
+   * Telemetry waits for a tick without a state frame. */
+  if (!send_host_state(gw, b, now)) send_telemetry(gw, b, now);
   b->fault_output(b->context, gw->state != HYCOL_GW_ARMED);
   b->watchdog_kick(b->context);
 }

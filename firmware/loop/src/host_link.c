@@ -34,10 +34,13 @@ static int32_t to_count(float x, float lsb, int16_t* out) {
   return HYCOL_CAN_OK;
 }
 
-/* Saturating count for reports: NaN becomes the "no value" count. */
-static int16_t to_count_saturated(float x, float lsb) {
+/* Saturating count for reports: NaN becomes the "no value" count. A
+ * multiplication by the counts per unit, not a division by the LSB: VDIV
+ * costs 14 cycles on a Cortex-M4F and this runs for every joint of every
+ * state frame. */
+static int16_t to_count_saturated(float x, float per_unit) {
   if (x != x) return (int16_t)HYCOL_HOST_NO_VALUE;
-  const float c = x / lsb;
+  const float c = x * per_unit;
   if (c >= 32767.0f) return 32767;
   if (c <= -32767.0f) return -32767;
   return (int16_t)(c < 0.0f ? c - 0.5f : c + 0.5f);
@@ -119,9 +122,9 @@ void hycol_host_encode_state(const hycol_host_state* state, uint32_t id, hycol_c
   for (uint32_t k = 0; k < count; ++k) {
     uint8_t* p = out->data + STATE_HEADER + STATE_STRIDE * k;
     const hycol_host_joint_state* j = &state->joint[k];
-    put_u16(p, (uint16_t)to_count_saturated(j->q, HYCOL_HOST_Q_LSB));
-    put_u16(p + 2, (uint16_t)to_count_saturated(j->v, HYCOL_HOST_V_LSB));
-    put_u16(p + 4, (uint16_t)to_count_saturated(j->tau, HYCOL_HOST_TAU_LSB));
+    put_u16(p, (uint16_t)to_count_saturated(j->q, 1.0f / HYCOL_HOST_Q_LSB));
+    put_u16(p + 2, (uint16_t)to_count_saturated(j->v, 1.0f / HYCOL_HOST_V_LSB));
+    put_u16(p + 4, (uint16_t)to_count_saturated(j->tau, 1.0f / HYCOL_HOST_TAU_LSB));
     const uint32_t age = j->age_us / 10u;
     put_u16(p + 6, (uint16_t)(age > 0xFFFFu ? 0xFFFFu : age));
   }

@@ -43,8 +43,8 @@ typedef enum {
   HYCOL_MIT_REPLY_8 = 8  /* CubeMars AK: id, p, v, t, temperature, error */
 } hycol_mit_reply_format;
 
-/* One motor model's ranges; min < max, kp_max > 0, kd_max > 0, all finite
- * (checked by every call: HYCOL_CAN_ERR_ARGUMENT otherwise). */
+/* One motor model's ranges; min < max, kp_max > 0, kd_max > 0, every end
+ * within ±1e30 (checked by every call: HYCOL_CAN_ERR_ARGUMENT otherwise). */
 typedef struct {
   float p_min, p_max; /* rad */
   float v_min, v_max; /* rad/s */

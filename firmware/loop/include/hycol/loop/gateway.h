@@ -101,7 +101,15 @@ typedef struct {
   bool model_evaluated; /* this tick: every joint had been heard from and the model ran */
   float tau_sent[HYCOL_MAX_JOINTS];   /* joint side, last command sent */
   uint64_t next_send_us[HYCOL_GW_MAX_MOTORS];
-  uint8_t next_motor[HYCOL_GW_MAX_BUSES]; /* round robin per bus */
+  /* Per tick, from the clock read at its start (check_timeouts): */
+  bool state_ok[HYCOL_MAX_JOINTS];     /* seen, and no older than reply_timeout_us */
+  bool command_ok[HYCOL_MAX_JOINTS];   /* seen, and no older than host_timeout_us */
+  uint32_t state_age_us[HYCOL_MAX_JOINTS]; /* capped at max_extrapolation_us */
+  /* Per bus, from the configuration (init): its motors in configuration
+   * order, and whose turn it is. */
+  uint8_t bus_motor[HYCOL_GW_MAX_BUSES][HYCOL_GW_MAX_MOTORS];
+  uint8_t bus_motor_count[HYCOL_GW_MAX_BUSES];
+  uint8_t next_slot[HYCOL_GW_MAX_BUSES]; /* round robin per bus */
   bool motor_mode[HYCOL_GW_MAX_MOTORS];  /* MIT: motor mode entered */
   uint64_t next_state_us, next_telemetry_us;
   uint8_t state_frame; /* which host state frame goes next */
