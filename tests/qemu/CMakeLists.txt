@@ -128,8 +128,8 @@ foreach(name IN LISTS hycol_golden_models)
   # The gateway's tick on the generated configuration (docs/performance.md):
   # the loop's instructions per tick against its budget, on the float core.
   # The asserted limit is the measured worst + 10 % (docs/performance.md):
-  # hookquad (MIT) 5,880, Solo-12 (moteus) 10,920; other robots get Solo-12's.
-  set(gateway_limit 12000)
+  # hookquad (MIT) 5,880, Solo-12 (moteus) 9,960; other robots get Solo-12's.
+  set(gateway_limit 11000)
   if(name STREQUAL "hookquad")
     set(gateway_limit 6500)
   endif()
