@@ -70,6 +70,12 @@ add_executable(hycol
   tools/hycol/cmd_generate.cpp
   tools/hycol/cmd_busplan.cpp)
 target_link_libraries(hycol PRIVATE hycol_host hycol_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Under the sanitizers the commands' own sources (argument parsing and
+# printing around the library) are built at -O0: 2.5x faster to compile, the
+# library they call keeps -O1.
+if(HYCOL_SANITIZE)
+  target_compile_options(hycol PRIVATE -O0)
+endif()
 # CLI11, JSON and Eigen are parsed once for every command file, not ten
 # times (the sanitizer build spent about a minute per command file on them).
 if(HYCOL_PRECOMPILED_HEADERS)
