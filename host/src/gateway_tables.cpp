@@ -11,7 +11,8 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
-std::uint32_t micros(double us) { return static_cast<std::uint32_t>(std::lround(us)); }
+// A whole number of µs or bit/s.
+std::uint32_t whole(double v) { return static_cast<std::uint32_t>(std::lround(v)); }
 
 }  // namespace
 
@@ -34,8 +35,8 @@ GatewayTables gateway_tables(const CanConfig& can, const CanPlan& plan, const st
     const CanBus& bus = can.buses[b];
     if (bus.name == can.host.bus) c.host_bus = static_cast<std::uint8_t>(b);
     t.bus_names.push_back(bus.name);
-    c.buses[b].bitrate = micros(bus.bitrate);
-    c.buses[b].data_bitrate = micros(bus.data_bitrate);
+    c.buses[b].bitrate = whole(bus.bitrate);
+    c.buses[b].data_bitrate = whole(bus.data_bitrate);
     c.buses[b].fd = bus.fd ? 1u : 0u;
   }
   c.moteus_source = static_cast<std::uint8_t>(can.moteus_source);
@@ -44,8 +45,7 @@ GatewayTables gateway_tables(const CanConfig& can, const CanPlan& plan, const st
     hycol_gw_motor& mo = c.motors[i];
     const auto joint = std::find(joint_names.begin(), joint_names.end(), m.joint);
     mo.joint = static_cast<std::uint8_t>(joint - joint_names.begin());
-    for (std::size_t b = 0; b < can.buses.size(); ++b)
-      if (can.buses[b].name == m.bus) mo.bus = static_cast<std::uint8_t>(b);
+    mo.bus = static_cast<std::uint8_t>(can.find_bus(m.bus) - can.buses.data());  // parse_can_config checked it
     mo.id = static_cast<std::uint8_t>(m.id);
     if (m.protocol == CanProtocol::Mit) {
       mo.protocol = HYCOL_GW_MIT;
@@ -70,9 +70,9 @@ GatewayTables gateway_tables(const CanConfig& can, const CanPlan& plan, const st
   c.host_state_id = can.host.state_id;
   c.telemetry_id = can.host.telemetry_id;
   c.tick_us = kGatewayTickUs;
-  c.host_timeout_us = micros(can.host_stream_ms * 1e3);
-  c.reply_timeout_us = micros(can.driver_reply_us);
-  c.max_extrapolation_us = micros(can.max_extrapolation_us);
+  c.host_timeout_us = whole(can.host_stream_ms * 1e3);
+  c.reply_timeout_us = whole(can.driver_reply_us);
+  c.max_extrapolation_us = whole(can.max_extrapolation_us);
   c.state_period_us = plan.host.state_period_us;
   c.telemetry_period_us = plan.host.telemetry_period_us;
   c.kd_safe = static_cast<float>(can.kd_safe.value_or(0.0));

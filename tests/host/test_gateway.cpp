@@ -381,16 +381,22 @@ TEST(Gateway, RearmNeedsClearedFaultsAndAnArmRequest) {
   EXPECT_EQ(w.gw.state, HYCOL_GW_ARMED);
 }
 
+// Asked to clear faults and arm for 50 ticks, the gateway stays SAFE with
+// bad tables latched.
+void expect_never_arms(World& w) {
+  w.host_flags = HYCOL_HOST_ARM | HYCOL_HOST_CLEAR_FAULTS;
+  w.run(50);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
+  EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_TABLES, 0u);
+}
+
 TEST(Gateway, BadTablesNeverArm) {
   static hycol_model_f32 broken;
   broken = hycol_hookquad_f32;
   broken.capsule_gains.d0 += 0.001f;  // the CRC no longer matches
   World w;
   ASSERT_EQ(w.init(&broken), 0);
-  w.host_flags = HYCOL_HOST_ARM | HYCOL_HOST_CLEAR_FAULTS;
-  w.run(50);
-  EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
-  EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_TABLES, 0u);
+  expect_never_arms(w);
 }
 
 // A configuration changed after it was sealed (a flipped bit in flash), or
@@ -403,10 +409,7 @@ TEST(Gateway, AConfigurationOfOtherTablesOrWithAWrongCrcNeverArms) {
     w.config.motors[4].torque_limit = 50.0f;  // still a valid configuration: init would take it
     EXPECT_EQ(hycol_gw_config_check(&w.config, 12), 0);
     EXPECT_EQ(hycol_gw_config_verify(&w.config, &hycol_hookquad_f32), HYCOL_GW_ERR_CRC);
-    w.host_flags = HYCOL_HOST_ARM | HYCOL_HOST_CLEAR_FAULTS;
-    w.run(50);
-    EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
-    EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_TABLES, 0u);
+    expect_never_arms(w);
   }
   {
     World w;
@@ -414,10 +417,7 @@ TEST(Gateway, AConfigurationOfOtherTablesOrWithAWrongCrcNeverArms) {
     w.config.content_hash = "0123456789abcdef";  // another generation's tables
     w.config.crc32 = hycol_gw_config_crc32(&w.config);
     EXPECT_EQ(hycol_gw_config_verify(&w.config, &hycol_hookquad_f32), HYCOL_GW_ERR_HASH);
-    w.host_flags = HYCOL_HOST_ARM | HYCOL_HOST_CLEAR_FAULTS;
-    w.run(50);
-    EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
-    EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_TABLES, 0u);
+    expect_never_arms(w);
   }
 }
 

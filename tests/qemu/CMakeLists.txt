@@ -70,6 +70,9 @@ hycol_qemu_executable(hycol-size-base size_probe.c)
 target_compile_definitions(hycol-size-base PRIVATE HYCOL_PROBE_BASE=1)
 target_link_libraries(hycol-size-base PRIVATE hycol_fw_model)
 
+# profile.py runs the per-function profiles (profile-<name>, profile-gateway-<name>).
+find_package(Python3 COMPONENTS Interpreter)
+
 foreach(name IN LISTS hycol_golden_models)
   set(path_f32 ${run_f32})
   set(path_q ${run_q})
@@ -110,7 +113,6 @@ foreach(name IN LISTS hycol_golden_models)
       list(APPEND phases q-typical q-worst)
     endif()
     string(REPLACE ";" "," phases "${phases}")
-    find_package(Python3 COMPONENTS Interpreter)
     if(Python3_Interpreter_FOUND)
       add_custom_target(profile-${name}
         COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/profile.py" --qemu "${HYCOL_QEMU_SYSTEM_ARM}"
@@ -143,7 +145,6 @@ foreach(name IN LISTS hycol_golden_models)
     set_tests_properties(qemu.gateway.${name} PROPERTIES LABELS "qemu;bench;loop" TIMEOUT ${HYCOL_QEMU_TIMEOUT}
       FAIL_REGULAR_EXPRESSION "FAIL")
     # Per-function profile of the armed and busy ticks (not a test): cmake --build ... --target profile-gateway-<name>
-    find_package(Python3 COMPONENTS Interpreter)
     if(Python3_Interpreter_FOUND)
       hycol_qemu_executable(hycol-gateway-profile-${name} EXCLUDE_FROM_ALL gateway_bench.c)
       target_compile_definitions(hycol-gateway-profile-${name} PRIVATE HYCOL_BENCH_ROBOT=${name}

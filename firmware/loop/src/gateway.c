@@ -3,9 +3,10 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "finite.h"
+
 #define TWO_PI 6.28318530717958647692f
 
-static bool is_finite(float x) { return x == x && x - x == 0.0f; }
 
 static float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
 

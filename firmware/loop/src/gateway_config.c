@@ -3,9 +3,10 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "finite.h"
+
 #include "hycol/crc_stream.h"
 
-static bool is_finite(float x) { return x == x && x - x == 0.0f; }
 
 static bool bus_ok(const hycol_gw_bus* b) {
   return b->name != NULL && b->name[0] != '\0' && b->bitrate > 0u && b->data_bitrate >= b->bitrate && b->fd <= 1u &&

@@ -3,6 +3,8 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "finite.h"
+
 #define COMMAND_HEADER 4u
 #define COMMAND_STRIDE 10u
 #define STATE_HEADER 8u
@@ -23,7 +25,6 @@ static uint32_t get_u32(const uint8_t* p) {
   return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
 
-static int is_finite(float x) { return x == x && x - x == 0.0f; }
 
 /* Nearest count, refused outside the int16 range (and its reserved minimum). */
 static int32_t to_count(float x, float lsb, int16_t* out) {
