@@ -45,6 +45,11 @@ hycol_can_frame sentinel_frame() {
   return f;
 }
 
+// Every field and all 64 data bytes (not the struct's padding).
+bool same_frame(const hycol_can_frame& a, const hycol_can_frame& b) {
+  return a.id == b.id && a.len == b.len && a.flags == b.flags && std::memcmp(a.data, b.data, sizeof a.data) == 0;
+}
+
 bool untouched(const hycol_can_frame& f) {
   const hycol_can_frame s = sentinel_frame();
   return std::memcmp(&f, &s, sizeof f) == 0;
@@ -618,6 +623,106 @@ TEST(CanMoteus, EveryPrefixOfTheDocumentedReplyIsHandled) {
       EXPECT_EQ(rc, HYCOL_CAN_ERR_TRUNCATED) << len;
     }
   }
+}
+
+// The gateway's path: a layout prepared once and refilled per command gives
+// the bytes and errors of hycol_moteus_encode_position, and a refused
+// command leaves the last good frame in place.
+TEST(CanMoteus, PreparedCommandIsTheEncodedOne) {
+  const hycol_moteus_position_format formats[] = {
+      format16(),
+      {HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16,
+       HYCOL_MOTEUS_INT16},
+      {HYCOL_MOTEUS_F32, HYCOL_MOTEUS_F32, HYCOL_MOTEUS_F32, HYCOL_MOTEUS_F32, HYCOL_MOTEUS_F32, HYCOL_MOTEUS_F32},
+      {HYCOL_MOTEUS_INT8, HYCOL_MOTEUS_IGNORE, HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT8, HYCOL_MOTEUS_INT16,
+       HYCOL_MOTEUS_INT8},
+  };
+  const float specials[] = {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, 1e-5f, 3.2767f, 3.27675f, 327.67f, 21474.0f,
+                            1e9f, -1e9f, kNan, kInf, -kInf, 1.5f, -0.25f};
+  std::uint32_t seed = 12345u;
+  auto next = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return seed;
+  };
+  int compared = 0, refused = 0;
+  for (const auto& fmt : formats) {
+    for (bool query : {false, true}) {
+      hycol_moteus_position_layout layout;
+      ASSERT_EQ(hycol_moteus_prepare_position(&kHostToServo1, &fmt, query, &layout), HYCOL_CAN_OK);
+      hycol_can_frame last_good = layout.frame;
+      for (int k = 0; k < 400; ++k) {
+        float v[6];
+        for (float& x : v) {
+          const std::uint32_t r = next();
+          x = (r & 3u) == 0u ? specials[(r >> 8) % (sizeof specials / sizeof specials[0])]
+                             : (static_cast<float>((r >> 8) & 0xFFFFu) / 65535.0f - 0.3f) * ((r & 4u) ? 2.0f : 0.02f);
+        }
+        const hycol_moteus_position_command c{v[0], v[1], v[2], v[3], v[4], v[5]};
+        hycol_can_frame encoded = sentinel_frame();
+        const int32_t expected = hycol_moteus_encode_position(&kHostToServo1, &c, &fmt, query, &encoded);
+        ASSERT_EQ(hycol_moteus_fill_position(&layout, &c), expected) << k;
+        if (expected == HYCOL_CAN_OK) {
+          ASSERT_TRUE(same_frame(layout.frame, encoded)) << k;
+          last_good = layout.frame;
+          ++compared;
+        } else {
+          ASSERT_TRUE(same_frame(layout.frame, last_good)) << k;
+          ++refused;
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 500);
+  EXPECT_GT(refused, 200);
+  hycol_moteus_position_layout layout;
+  const hycol_moteus_position_format no_position = {HYCOL_MOTEUS_IGNORE, HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16,
+                                                    HYCOL_MOTEUS_IGNORE, HYCOL_MOTEUS_IGNORE, HYCOL_MOTEUS_IGNORE};
+  EXPECT_EQ(hycol_moteus_prepare_position(&kHostToServo1, &no_position, true, &layout), HYCOL_CAN_ERR_ARGUMENT);
+  const hycol_moteus_address bad{0x80, 1, 0};
+  const hycol_moteus_position_format fmt = format16();
+  EXPECT_EQ(hycol_moteus_prepare_position(&bad, &fmt, true, &layout), HYCOL_CAN_ERR_ARGUMENT);
+  EXPECT_EQ(hycol_moteus_fill_position(nullptr, nullptr), HYCOL_CAN_ERR_ARGUMENT);
+}
+
+// The reply the gateway asks for is read at fixed offsets; the same values
+// sent as other subframes go through the general walk. Both must agree on
+// every value, NaN counts included.
+TEST(CanMoteus, StandardReplyReadsAsTheSubframeWalk) {
+  std::uint32_t seed = 777u;
+  auto next = [&seed] {
+    seed = seed * 1664525u + 1013904223u;
+    return seed >> 8;
+  };
+  int agreed = 0, malformed = 0;
+  for (int k = 0; k < 2000; ++k) {
+    std::uint16_t w[4];
+    std::uint8_t b[3];
+    for (auto& x : w) x = (next() & 7u) == 0u ? 0x8000u : static_cast<std::uint16_t>(next());
+    for (auto& x : b) x = (next() & 7u) == 0u ? 0x80u : static_cast<std::uint8_t>(next());
+    auto le = [](Bytes& out, std::uint16_t x) {
+      out.push_back(static_cast<std::uint8_t>(x & 0xFFu));
+      out.push_back(static_cast<std::uint8_t>(x >> 8));
+    };
+    Bytes standard = {0x24, 0x04, 0x00};
+    for (auto x : w) le(standard, x);
+    standard.insert(standard.end(), {0x23, 0x0d, b[0], b[1], b[2]});
+    Bytes split = {0x25, 0x00};
+    le(split, w[0]);
+    split.insert(split.end(), {0x27, 0x01});
+    for (int i = 1; i < 4; ++i) le(split, w[i]);
+    split.insert(split.end(), {0x21, 0x0d, b[0], 0x22, 0x0e, b[1], b[2], 0x50, 0x50, 0x50, 0x50, 0x50});
+    ASSERT_EQ(split.size(), 24u);
+    hycol_moteus_reply a, c;
+    std::memset(&a, 0x11, sizeof a);
+    std::memset(&c, 0x11, sizeof c);
+    const hycol_can_frame fa = frame_of(standard, 0x100), fc = frame_of(split, 0x100);
+    const int32_t ra = hycol_moteus_decode_reply(&fa, &a), rc = hycol_moteus_decode_reply(&fc, &c);
+    ASSERT_EQ(ra, rc) << k;
+    ASSERT_EQ(std::memcmp(&a, &c, sizeof a), 0) << k;
+    (ra == HYCOL_CAN_OK ? agreed : malformed) += 1;
+  }
+  EXPECT_GT(agreed, 1000);
+  EXPECT_GT(malformed, 100);
 }
 
 }  // namespace

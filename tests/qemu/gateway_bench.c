@@ -105,6 +105,12 @@ static void board_led(void* context, bool on) {
 volatile uint32_t profile_phase;
 __attribute__((noinline)) void profile_mark(uint32_t phase);
 __attribute__((noinline)) void profile_mark(uint32_t phase) { profile_phase = phase; }
+/* Only the ticks are profiled: the world around them is paused. */
+volatile uint32_t profile_paused;
+__attribute__((noinline)) void profile_pause(void);
+__attribute__((noinline)) void profile_pause(void) { profile_paused = 1u; }
+__attribute__((noinline)) void profile_resume(void);
+__attribute__((noinline)) void profile_resume(void) { profile_paused = 0u; }
 
 static bench_board world;
 static hycol_gateway gw;
@@ -188,9 +194,11 @@ typedef struct {
 
 static void measure_tick(stats* s) {
   for (uint32_t bus = 0; bus < HYCOL_GW_MAX_BUSES; ++bus) world.sent_count[bus] = 0u;
+  profile_resume();
   const uint64_t t0 = board_icount();
   hycol_gw_tick(&gw, &board);
   const uint64_t t1 = board_icount();
+  profile_pause();
   uint32_t model = 0;
   if (gw.model_evaluated) {
     const uint64_t m0 = board_icount();

@@ -7,7 +7,9 @@
 Runs the profiling program (tests/qemu/profile_main.c) under qemu-system-arm
 with `-d in_asm,exec,nochain` (every executed translation block logged, and
 each block's instructions when it is translated), cuts the trace into the
-phases marked by the program's calls of profile_mark(), and prints, per
+phases marked by the program's calls of profile_mark() (leaving out what
+runs between its calls of profile_pause() and profile_resume(), if it has
+them), and prints, per
 phase, the instructions per evaluation spent in each function (the
 function's own instructions, callees excluded) next to the total. The
 totals agree with the SysTick counts of golden_runner.c to within the call
@@ -92,6 +94,7 @@ def main():
         per_phase = [collections.Counter() for _ in phases]  # (pc, addresses) -> executions
         marks = 0
         current = None
+        paused = False  # between profile_pause() and profile_resume(): not counted
         with open(log, errors="replace") as f:
             block = None
             for line in f:
@@ -111,12 +114,18 @@ def main():
                     continue
                 pc = int(m.group(1), 16)
                 func = m.group(2).strip()
+                if func == "profile_pause":
+                    paused = True
+                    continue
+                if func == "profile_resume":
+                    paused = False
+                    continue
                 if func == "profile_mark":
                     marks += 1
                     index = marks - 1
                     current = index // 2 if index % 2 == 0 and index // 2 < len(phases) else None
                     continue
-                if current is not None:
+                if current is not None and not paused:
                     per_phase[current][blocks.get(pc, ())] += 1
         if marks < 2 * len(phases):
             print(f"profile.py: found {marks} phase marks, expected {2 * len(phases)}", file=sys.stderr)

@@ -92,41 +92,47 @@ static void put_le(writer* w, uint32_t u, uint32_t width) {
   for (uint32_t i = 0; i < width; ++i) put(w, u >> (8u * i));
 }
 
-/* x in units of k, at resolution res. NaN only where nan_ok (the position
- * command), as the type's reserved most negative integer. */
-static void put_value(writer* w, kind k, hycol_moteus_res res, float x, bool nan_ok) {
+/* The count of an integer register: x · per_unit rounded half away from
+ * zero, within ±max (-max - 1 is NaN: a finite value may not produce it). */
+static inline int32_t integer_bits(float x, float per_unit, int32_t max, uint32_t* bits) {
+  const float scaled = x * per_unit;
+  /* Casts are defined only inside int32; the width check follows. */
+  if (!(scaled > -2147483648.0f && scaled < 2147483648.0f)) return HYCOL_CAN_ERR_RANGE;
+  int32_t count = (int32_t)scaled; /* toward zero; the fraction is exact in float */
+  const float frac = scaled - (float)count;
+  if (frac >= 0.5f) ++count;
+  if (frac <= -0.5f) --count;
+  if (count > max || count < -max) return HYCOL_CAN_ERR_RANGE;
+  *bits = (uint32_t)count;
+  return HYCOL_CAN_OK;
+}
+
+/* x in units of k at resolution res, as the little-endian bits to send.
+ * NaN only where nan_ok (the position command), as the type's reserved most
+ * negative integer. */
+static int32_t value_bits(kind k, hycol_moteus_res res, float x, bool nan_ok, uint32_t* bits) {
   const bool nan = x != x;
-  if (nan ? !nan_ok : !is_finite(x)) {
-    fail(w, HYCOL_CAN_ERR_NOT_FINITE);
-    return;
-  }
+  if (nan ? !nan_ok : !is_finite(x)) return HYCOL_CAN_ERR_NOT_FINITE;
   if (res == HYCOL_MOTEUS_F32) {
-    put_le(w, float_bits(x), 4u);
-    return;
+    *bits = float_bits(x);
+    return HYCOL_CAN_OK;
   }
   const uint32_t r = (uint32_t)res;
-  const int32_t max = kIntMax[r];
-  int32_t count;
   if (nan) {
-    count = -max - 1;
-  } else {
-    const float scaled = x * kCountsPerUnit[k][r];
-    /* Casts are defined only inside int32; the width check follows. */
-    if (!(scaled > -2147483648.0f && scaled < 2147483648.0f)) {
-      fail(w, HYCOL_CAN_ERR_RANGE);
-      return;
-    }
-    count = (int32_t)scaled; /* toward zero; the fraction is exact in float */
-    const float frac = scaled - (float)count;
-    if (frac >= 0.5f) ++count;
-    if (frac <= -0.5f) --count;
-    /* -max - 1 is NaN: a finite value may not produce it. */
-    if (count > max || count < -max) {
-      fail(w, HYCOL_CAN_ERR_RANGE);
-      return;
-    }
+    *bits = (uint32_t)(-kIntMax[r] - 1);
+    return HYCOL_CAN_OK;
   }
-  put_le(w, (uint32_t)count, kWidth[r]);
+  return integer_bits(x, kCountsPerUnit[k][r], kIntMax[r], bits);
+}
+
+static void put_value(writer* w, kind k, hycol_moteus_res res, float x, bool nan_ok) {
+  uint32_t bits = 0u;
+  const int32_t rc = value_bits(k, res, x, nan_ok, &bits);
+  if (rc != HYCOL_CAN_OK) {
+    fail(w, rc);
+    return;
+  }
+  put_le(w, bits, kWidth[(uint32_t)res]);
 }
 
 static bool res_ok(hycol_moteus_res res) { return (uint32_t)res <= (uint32_t)HYCOL_MOTEUS_IGNORE; }
@@ -182,50 +188,116 @@ static int32_t encode_mode(const hycol_moteus_address* addr, uint32_t mode, bool
   return finish(&w, addr, query, out);
 }
 
+/* The position command's registers in hycol_moteus_position_command order. */
+#define POSITION_VALUES 6u
+static const kind kPositionKinds[POSITION_VALUES] = {kPosition, kVelocity, kTorque, kScale, kScale, kTime};
+
+int32_t hycol_moteus_prepare_position(const hycol_moteus_address* addr, const hycol_moteus_position_format* format,
+                                      bool query, hycol_moteus_position_layout* out) {
+  if (addr == 0 || format == 0 || out == 0) return HYCOL_CAN_ERR_ARGUMENT;
+  /* 0x020..0x024 in register order, then the watchdog, 0x027. */
+  const hycol_moteus_res res[POSITION_VALUES] = {format->position,  format->velocity, format->feedforward_torque,
+                                                 format->kp_scale,  format->kd_scale, format->watchdog_timeout};
+  for (uint32_t i = 0; i < POSITION_VALUES; ++i) {
+    if (!res_ok(res[i])) return HYCOL_CAN_ERR_ARGUMENT;
+  }
+  if (format->position == HYCOL_MOTEUS_IGNORE) return HYCOL_CAN_ERR_ARGUMENT;
+
+  hycol_moteus_position_layout layout;
+  writer w;
+  w.len = 0u;
+  w.err = HYCOL_CAN_OK;
+  put_mode(&w, HYCOL_MOTEUS_MODE_POSITION); /* the mode must precede the other registers */
+  for (uint32_t i = 0; i < POSITION_VALUES; ++i) {
+    layout.res[i] = (uint8_t)res[i];
+    layout.offset[i] = 0u;
+    layout.width[i] = 0u;
+    layout.per_unit[i] = 0.0f;
+    layout.max[i] = 0;
+    if (res[i] == HYCOL_MOTEUS_IGNORE) continue;
+    if (i == 5u) {
+      put_header(&w, kWrite, res[i], 1u, HYCOL_MOTEUS_REG_CMD_WATCHDOG);
+    } else if (i == 0u || res[i] != res[i - 1u]) {
+      uint32_t run = 1u;
+      while (i + run < 5u && res[i + run] == res[i]) ++run;
+      put_header(&w, kWrite, res[i], run, HYCOL_MOTEUS_REG_CMD_POSITION + i);
+    }
+    layout.offset[i] = (uint8_t)w.len; /* never 0: the mode subframe comes first */
+    layout.width[i] = (uint8_t)kWidth[(uint32_t)res[i]];
+    layout.per_unit[i] = res[i] == HYCOL_MOTEUS_F32 ? 0.0f : kCountsPerUnit[kPositionKinds[i]][(uint32_t)res[i]];
+    layout.max[i] = res[i] == HYCOL_MOTEUS_F32 ? 0 : kIntMax[(uint32_t)res[i]];
+    put_le(&w, 0u, kWidth[(uint32_t)res[i]]);
+  }
+  if (query) put_query(&w);
+  const int32_t rc = finish(&w, addr, query, &layout.frame);
+  if (rc != HYCOL_CAN_OK) return rc;
+  *out = layout;
+  return HYCOL_CAN_OK;
+}
+
+int32_t hycol_moteus_fill_position(hycol_moteus_position_layout* layout,
+                                   const hycol_moteus_position_command* command) {
+  if (layout == 0 || command == 0) return HYCOL_CAN_ERR_ARGUMENT;
+  const float value[POSITION_VALUES] = {command->position, command->velocity, command->feedforward_torque,
+                                        command->kp_scale, command->kd_scale, command->watchdog_timeout};
+  /* Scales above 1 would amplify the configured gains, below 0 invert them. */
+  for (uint32_t i = 3u; i < 5u; ++i) {
+    if (layout->offset[i] != 0u && is_finite(value[i]) && !(value[i] >= 0.0f && value[i] <= 1.0f))
+      return HYCOL_CAN_ERR_RANGE;
+  }
+  if (layout->offset[5] != 0u && is_finite(value[5]) && value[5] < 0.0f) return HYCOL_CAN_ERR_RANGE;
+  /* Every value converted before any is written: on error the frame keeps
+   * its last good command. The scale and limit of each come with the layout
+   * (this runs for every command a gateway sends). */
+  uint32_t bits[POSITION_VALUES];
+  for (uint32_t i = 0; i < POSITION_VALUES; ++i) {
+    bits[i] = 0u;
+    if (layout->width[i] == 0u) continue;
+    const float x = value[i];
+    const int32_t max = layout->max[i];
+    if (!is_finite(x)) {
+      if (x == x || i != 0u) return HYCOL_CAN_ERR_NOT_FINITE; /* NaN means "hold" only for the position */
+      bits[i] = max != 0 ? (uint32_t)(-max - 1) : float_bits(x);
+    } else if (max == 0) {
+      bits[i] = float_bits(x);
+    } else {
+      const int32_t rc = integer_bits(x, layout->per_unit[i], max, &bits[i]);
+      if (rc != HYCOL_CAN_OK) return rc;
+    }
+  }
+  for (uint32_t i = 0; i < POSITION_VALUES; ++i) {
+    /* A layout not made by prepare could point anywhere: stay in the frame. */
+    const uint32_t at = layout->offset[i] <= HYCOL_CAN_MAX_LEN - 4u ? layout->offset[i] : 0u;
+    uint8_t* p = layout->frame.data + at;
+    const uint32_t v = bits[i];
+    switch (at != 0u ? layout->width[i] : 0u) {
+      case 4u:
+        p[3] = (uint8_t)(v >> 24);
+        p[2] = (uint8_t)((v >> 16) & 0xFFu);
+        /* fall through */
+      case 2u:
+        p[1] = (uint8_t)((v >> 8) & 0xFFu);
+        /* fall through */
+      case 1u:
+        p[0] = (uint8_t)(v & 0xFFu);
+        break;
+      default:
+        break;
+    }
+  }
+  return HYCOL_CAN_OK;
+}
+
 int32_t hycol_moteus_encode_position(const hycol_moteus_address* addr,
                                      const hycol_moteus_position_command* command,
                                      const hycol_moteus_position_format* format, bool query,
                                      hycol_can_frame* out) {
   if (addr == 0 || command == 0 || format == 0 || out == 0) return HYCOL_CAN_ERR_ARGUMENT;
-  /* 0x020..0x024 in register order. */
-  const hycol_moteus_res res[5] = {format->position, format->velocity, format->feedforward_torque,
-                                   format->kp_scale, format->kd_scale};
-  const float value[5] = {command->position, command->velocity, command->feedforward_torque,
-                          command->kp_scale, command->kd_scale};
-  static const kind kinds[5] = {kPosition, kVelocity, kTorque, kScale, kScale};
-  for (uint32_t i = 0; i < 5u; ++i) {
-    if (!res_ok(res[i])) return HYCOL_CAN_ERR_ARGUMENT;
-  }
-  if (!res_ok(format->watchdog_timeout) || format->position == HYCOL_MOTEUS_IGNORE)
-    return HYCOL_CAN_ERR_ARGUMENT;
-  /* Scales above 1 would amplify the configured gains, below 0 invert them. */
-  for (uint32_t i = 3u; i < 5u; ++i) {
-    if (res[i] != HYCOL_MOTEUS_IGNORE && is_finite(value[i]) && !(value[i] >= 0.0f && value[i] <= 1.0f))
-      return HYCOL_CAN_ERR_RANGE;
-  }
-  if (format->watchdog_timeout != HYCOL_MOTEUS_IGNORE && is_finite(command->watchdog_timeout) &&
-      command->watchdog_timeout < 0.0f)
-    return HYCOL_CAN_ERR_RANGE;
-
-  writer w;
-  w.len = 0u;
-  w.err = HYCOL_CAN_OK;
-  put_mode(&w, HYCOL_MOTEUS_MODE_POSITION); /* the mode must precede the other registers */
-  for (uint32_t i = 0; i < 5u; ++i) {
-    if (res[i] == HYCOL_MOTEUS_IGNORE) continue;
-    if (i == 0u || res[i] != res[i - 1u]) {
-      uint32_t run = 1u;
-      while (i + run < 5u && res[i + run] == res[i]) ++run;
-      put_header(&w, kWrite, res[i], run, HYCOL_MOTEUS_REG_CMD_POSITION + i);
-    }
-    put_value(&w, kinds[i], res[i], value[i], i == 0u);
-  }
-  if (format->watchdog_timeout != HYCOL_MOTEUS_IGNORE) {
-    put_header(&w, kWrite, format->watchdog_timeout, 1u, HYCOL_MOTEUS_REG_CMD_WATCHDOG);
-    put_value(&w, kTime, format->watchdog_timeout, command->watchdog_timeout, false);
-  }
-  if (query) put_query(&w);
-  return finish(&w, addr, query, out);
+  hycol_moteus_position_layout layout;
+  int32_t rc = hycol_moteus_prepare_position(addr, format, query, &layout);
+  if (rc == HYCOL_CAN_OK) rc = hycol_moteus_fill_position(&layout, command);
+  if (rc == HYCOL_CAN_OK) *out = layout.frame;
+  return rc;
 }
 
 int32_t hycol_moteus_encode_stop(const hycol_moteus_address* addr, bool query, hycol_can_frame* out) {
@@ -269,6 +341,13 @@ static int32_t get_varuint(reader* r, uint32_t* value) {
   return HYCOL_CAN_ERR_MALFORMED;
 }
 
+/* Two's complement sign extension of an int8/16/32 register (r: its
+ * hycol_moteus_res) in defined arithmetic. */
+static int32_t signed_count(uint32_t raw, uint32_t r) {
+  const uint32_t magnitude_mask = (1u << (8u * kWidth[r] - 1u)) - 1u;
+  return (raw & ~magnitude_mask) != 0u ? (int32_t)(raw & magnitude_mask) - (int32_t)magnitude_mask - 1 : (int32_t)raw;
+}
+
 /* The most negative count (NaN) gives NaN for float registers; integer
  * registers (mode, fault) have no NaN, so it is malformed there. */
 static int32_t store(hycol_moteus_reply* out, uint32_t reg, hycol_moteus_res res, uint32_t raw) {
@@ -300,11 +379,7 @@ static int32_t store(hycol_moteus_reply* out, uint32_t reg, hycol_moteus_res res
     }
   } else {
     const uint32_t r = (uint32_t)res;
-    const uint32_t magnitude_mask = (1u << (8u * kWidth[r] - 1u)) - 1u;
-    /* Two's complement sign extension in defined arithmetic. */
-    const int32_t count = (raw & ~magnitude_mask) != 0u
-                              ? (int32_t)(raw & magnitude_mask) - (int32_t)magnitude_mask - 1
-                              : (int32_t)raw;
+    const int32_t count = signed_count(raw, r);
     const bool nan = count == -kIntMax[r] - 1;
     if (integer != 0) {
       if (nan) return HYCOL_CAN_ERR_MALFORMED;
@@ -317,9 +392,55 @@ static int32_t store(hycol_moteus_reply* out, uint32_t reg, hycol_moteus_res res
   return HYCOL_CAN_OK;
 }
 
+/* The reply to hycol_moteus_encode_query, the one a gateway gets every
+ * command: 24 04 00 <mode position velocity torque, int16> 23 0d <voltage
+ * temperature fault, int8>. Read at fixed offsets, with the values the
+ * subframe walk below would give, at a fraction of its cost. Any other
+ * frame is walked. */
+#define kStandardReplyBytes 16u
+static int32_t i16_at(const uint8_t* p) {
+  const uint32_t raw = (uint32_t)p[0] | ((uint32_t)p[1] << 8);
+  return (int32_t)raw - (int32_t)((raw & 0x8000u) << 1);
+}
+static int32_t i8_at(const uint8_t* p) { return (int32_t)p[0] - (int32_t)(((uint32_t)p[0] & 0x80u) << 1); }
+static float scaled(int32_t count, int32_t nan_count, float per_unit) {
+  return count == nan_count ? bits_float(0x7FC00000u) : (float)count / per_unit;
+}
+/* 1 when the frame is exactly that reply (NOP padding after it), with
+ * integers that are not the NaN count (the walk reports those malformed). */
+static int32_t is_standard_reply(const uint8_t* d, uint32_t len) {
+  if (len < kStandardReplyBytes || d[0] != 0x24u || d[1] != 0x04u || d[2] != 0x00u || d[11] != 0x23u ||
+      d[12] != 0x0du || (d[3] == 0x00u && d[4] == 0x80u) || d[15] == 0x80u)
+    return 0;
+  for (uint32_t i = kStandardReplyBytes; i < len; ++i) {
+    if (d[i] != kNop) return 0;
+  }
+  return 1;
+}
+
+static void read_standard_reply(const uint8_t* d, hycol_moteus_reply* r) {
+  r->present = HYCOL_MOTEUS_HAS_MODE | HYCOL_MOTEUS_HAS_POSITION | HYCOL_MOTEUS_HAS_VELOCITY | HYCOL_MOTEUS_HAS_TORQUE |
+               HYCOL_MOTEUS_HAS_VOLTAGE | HYCOL_MOTEUS_HAS_TEMPERATURE | HYCOL_MOTEUS_HAS_FAULT;
+  r->mode = i16_at(d + 3);
+  r->position = scaled(i16_at(d + 5), -32768, kCountsPerUnit[kPosition][1]);
+  r->velocity = scaled(i16_at(d + 7), -32768, kCountsPerUnit[kVelocity][1]);
+  r->torque = scaled(i16_at(d + 9), -32768, kCountsPerUnit[kTorque][1]);
+  r->voltage = scaled(i8_at(d + 13), -128, kCountsPerUnit[kVoltage][0]);
+  r->temperature = scaled(i8_at(d + 14), -128, kCountsPerUnit[kTemperature][0]);
+  r->fault = i8_at(d + 15);
+}
+
 int32_t hycol_moteus_decode_reply(const hycol_can_frame* frame, hycol_moteus_reply* out) {
   if (frame == 0 || out == 0) return HYCOL_CAN_ERR_ARGUMENT;
   if (frame->len == 0u || !hycol_can_fd_len_ok(frame->len)) return HYCOL_CAN_ERR_LENGTH;
+  if (is_standard_reply(frame->data, frame->len) != 0) {
+    /* Cannot fail: written in place. */
+    out->destination = (uint8_t)(frame->id & 0xFFu);
+    out->source = (uint8_t)((frame->id >> 8) & 0x7Fu);
+    out->can_prefix = (uint16_t)((frame->id >> 16) & 0x1FFFu);
+    read_standard_reply(frame->data, out);
+    return HYCOL_CAN_OK;
+  }
   hycol_moteus_reply r = {0};
   r.destination = (uint8_t)(frame->id & 0xFFu);
   r.source = (uint8_t)((frame->id >> 8) & 0x7Fu);

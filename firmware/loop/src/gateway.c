@@ -44,10 +44,18 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
   gw->model = model;
   gw->state = HYCOL_GW_BOOT;
   hycol_data_f32_init(&gw->data);
+  memset(gw->motor_by_id, 0xFF, sizeof gw->motor_by_id);
+  static const hycol_moteus_position_format kFormat = HYCOL_GW_MOTEUS_FORMAT;
   for (uint32_t m = 0; m < c->motor_count; ++m) {
-    const uint8_t bus = c->motors[m].bus;
-    gw->bus_motor[bus][gw->bus_motor_count[bus]++] = (uint8_t)m;
+    const hycol_gw_motor* mo = &c->motors[m];
+    gw->bus_motor[mo->bus][gw->bus_motor_count[mo->bus]++] = (uint8_t)m;
+    gw->motor_by_id[mo->bus][mo->id] = (uint8_t)m; /* ids are unique per bus (hycol_gw_config_check) */
+    if (mo->protocol != HYCOL_GW_MOTEUS) continue;
+    const hycol_moteus_address addr = {c->moteus_source, mo->id, 0u};
+    if (hycol_moteus_prepare_position(&addr, &kFormat, true, &gw->moteus_command[m]) != HYCOL_CAN_OK)
+      return HYCOL_GW_ERR_CONFIG;
   }
+  gw->moteus_watchdog_s = (float)c->reply_timeout_us * 4e-6f;
   return 0;
 }
 
@@ -77,35 +85,35 @@ static void store_state(hycol_gateway* gw, const hycol_gw_motor* mo, float q_m, 
 
 static void receive_motor(hycol_gateway* gw, uint8_t bus, const hycol_can_frame* f, uint64_t now) {
   const hycol_gw_config* c = gw->config;
+  /* MIT replies name the motor in data byte 0 (all come from ID 0), moteus
+   * in the arbitration id's source byte. */
   const bool fd = (f->flags & HYCOL_CAN_FD) != 0u;
-  for (uint32_t k = 0; k < gw->bus_motor_count[bus]; ++k) {
-    const hycol_gw_motor* mo = &c->motors[gw->bus_motor[bus][k]];
-    if (mo->protocol == HYCOL_GW_MIT && !fd && f->len >= 1u && f->data[0] == mo->id) {
-      hycol_mit_reply r;
-      if (hycol_mit_decode_reply(&mo->mit, mo->id, f, &r) != HYCOL_CAN_OK) {
-        fault(gw, HYCOL_GW_FAULT_REPLY_INVALID);
-        return;
-      }
-      if (r.has_status && r.error != 0u) fault(gw, HYCOL_GW_FAULT_DRIVER);
-      store_state(gw, mo, r.position, r.velocity, r.torque, now);
+  const uint32_t id = fd ? (f->id >> 8) & 0x7Fu : (f->len >= 1u ? f->data[0] : 0u);
+  const uint32_t m = gw->motor_by_id[bus][id];
+  if (m >= c->motor_count) return; /* another device's frame on a shared bus: not ours, not a fault */
+  const hycol_gw_motor* mo = &c->motors[m];
+  if (mo->protocol == HYCOL_GW_MIT && !fd) {
+    hycol_mit_reply r;
+    if (hycol_mit_decode_reply(&mo->mit, mo->id, f, &r) != HYCOL_CAN_OK) {
+      fault(gw, HYCOL_GW_FAULT_REPLY_INVALID);
       return;
     }
-    if (mo->protocol == HYCOL_GW_MOTEUS && fd && ((f->id >> 8) & 0x7Fu) == mo->id) {
-      hycol_moteus_reply r;
-      const uint32_t need = HYCOL_MOTEUS_HAS_POSITION | HYCOL_MOTEUS_HAS_VELOCITY | HYCOL_MOTEUS_HAS_TORQUE;
-      if (hycol_moteus_decode_reply(f, &r) != HYCOL_CAN_OK || (r.present & need) != need ||
-          r.destination != c->moteus_source) {
-        fault(gw, HYCOL_GW_FAULT_REPLY_INVALID);
-        return;
-      }
-      if (((r.present & HYCOL_MOTEUS_HAS_FAULT) != 0u && r.fault != 0) ||
-          ((r.present & HYCOL_MOTEUS_HAS_MODE) != 0u && r.mode == HYCOL_MOTEUS_MODE_FAULT))
-        fault(gw, HYCOL_GW_FAULT_DRIVER);
-      store_state(gw, mo, r.position * TWO_PI, r.velocity * TWO_PI, r.torque, now);
+    if (r.has_status && r.error != 0u) fault(gw, HYCOL_GW_FAULT_DRIVER);
+    store_state(gw, mo, r.position, r.velocity, r.torque, now);
+  } else if (mo->protocol == HYCOL_GW_MOTEUS && fd) {
+    hycol_moteus_reply r;
+    const uint32_t need = HYCOL_MOTEUS_HAS_POSITION | HYCOL_MOTEUS_HAS_VELOCITY | HYCOL_MOTEUS_HAS_TORQUE;
+    if (hycol_moteus_decode_reply(f, &r) != HYCOL_CAN_OK || (r.present & need) != need ||
+        r.destination != c->moteus_source) {
+      fault(gw, HYCOL_GW_FAULT_REPLY_INVALID);
       return;
     }
+    if (((r.present & HYCOL_MOTEUS_HAS_FAULT) != 0u && r.fault != 0) ||
+        ((r.present & HYCOL_MOTEUS_HAS_MODE) != 0u && r.mode == HYCOL_MOTEUS_MODE_FAULT))
+      fault(gw, HYCOL_GW_FAULT_DRIVER);
+    store_state(gw, mo, r.position * TWO_PI, r.velocity * TWO_PI, r.torque, now);
   }
-  /* Another device's frame on a shared bus: not ours, not a fault. */
+  /* A frame of the other protocol's kind with that id: another device's. */
 }
 
 static void receive_host(hycol_gateway* gw, const hycol_can_frame* f, uint64_t now) {
@@ -115,17 +123,24 @@ static void receive_host(hycol_gateway* gw, const hycol_can_frame* f, uint64_t n
     fault(gw, HYCOL_GW_FAULT_HOST_INVALID);
     return;
   }
+  /* No range check beyond the decoder's: a host frame's int16 positions
+   * (±6.55 rad) are all inside the model's ±HYCOL_MAX_ABS_Q (test_gateway). */
+  memcpy(&gw->command[c.first], c.joint, (uint32_t)c.count * sizeof c.joint[0]);
   for (uint32_t k = 0; k < c.count; ++k) {
-    const uint32_t j = (uint32_t)c.first + k;
-    const hycol_host_joint_command* in = &c.joint[k];
-    if (in->q > HYCOL_MAX_ABS_Q || in->q < -HYCOL_MAX_ABS_Q) {
-      fault(gw, HYCOL_GW_FAULT_HOST_INVALID);
-      return;
-    }
-    gw->command[j] = *in;
-    gw->command_time_us[j] = now;
-    gw->command_seen[j] = true;
+    gw->command_time_us[c.first + k] = now;
+    gw->command_seen[c.first + k] = true;
   }
+  /* The host stream is as old as its oldest joint command: worked out here,
+   * once per host frame, rather than every tick. */
+  const uint32_t joints = gw->config->motor_count;
+  bool all = true;
+  uint64_t oldest = now;
+  for (uint32_t j = 0; j < joints; ++j) {
+    all = all && gw->command_seen[j];
+    if (gw->command_time_us[j] < oldest) oldest = gw->command_time_us[j];
+  }
+  gw->commands_seen = all;
+  gw->command_oldest_us = oldest;
   gw->command_sequence = c.sequence;
   gw->pending_flags |= c.flags;
 }
@@ -149,63 +164,56 @@ static void receive_all(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
 
 /* ---------------------------------------------------- freshness and model */
 
-/* Freshness and ages of every joint's state and command for this tick, and
- * the timeouts that trip an armed gateway. */
-static void check_timeouts(hycol_gateway* gw, uint64_t now) {
+/* One pass over the joints: the freshness of each state and command for
+ * this tick, the timeouts that trip an armed gateway, and the extrapolated
+ * state q + v·age (age capped) the model runs on. */
+static void update_joints(hycol_gateway* gw, uint64_t now) {
   const hycol_gw_config* c = gw->config;
   const uint32_t joints = c->motor_count, max_age = c->max_extrapolation_us;
-  const uint64_t reply_timeout = c->reply_timeout_us, host_timeout = c->host_timeout_us;
-  bool reply_lost = false, host_lost = false;
+  const uint64_t reply_timeout = c->reply_timeout_us;
+  bool reply_lost = false, all_seen = true;
   for (uint32_t j = 0; j < joints; ++j) {
     hycol_gw_joint_state* s = &gw->joint[j];
     const uint64_t age = now - s->time_us;
-    const bool ok = s->seen && age <= reply_timeout;
-    gw->state_age_us[j] = age > max_age ? max_age : (uint32_t)age;
-    gw->state_ok[j] = ok;
-    if (ok) {
+    if (s->seen && age <= reply_timeout) {
+      const uint32_t a = (uint32_t)age < max_age ? (uint32_t)age : max_age; /* age <= reply_timeout: 32 bits */
+      gw->state_ok[j] = true;
+      gw->q_hat[j] = s->q + s->v * ((float)a * 1e-6f);
+      gw->v_hat[j] = s->v;
       if (s->fresh_ticks < 0xFFFFFFFFu) ++s->fresh_ticks;
     } else {
+      gw->state_ok[j] = false;
+      gw->q_hat[j] = s->q;
+      gw->v_hat[j] = 0.0f;
       s->fresh_ticks = 0;
       reply_lost = true;
+      all_seen = all_seen && s->seen;
     }
-    const bool command = gw->command_seen[j] && now - gw->command_time_us[j] <= host_timeout;
-    gw->command_ok[j] = command;
-    host_lost = host_lost || !command;
   }
+  gw->all_seen = all_seen;
+  gw->host_fresh = gw->commands_seen && now - gw->command_oldest_us <= (uint64_t)c->host_timeout_us;
   if (gw->state == HYCOL_GW_ARMED && reply_lost) fault(gw, HYCOL_GW_FAULT_REPLY_TIMEOUT);
-  if (gw->state == HYCOL_GW_ARMED && host_lost) fault(gw, HYCOL_GW_FAULT_HOST_TIMEOUT);
+  if (gw->state == HYCOL_GW_ARMED && !gw->host_fresh) fault(gw, HYCOL_GW_FAULT_HOST_TIMEOUT);
 }
 
-/* q + v·age on the latest states (age capped), then τ_safety. A joint never
- * heard from leaves the model unevaluated: τ_safety = 0. */
+/* τ_safety on the extrapolated state. A joint never heard from leaves the
+ * model unevaluated: τ_safety = 0. */
 static void evaluate_model(hycol_gateway* gw) {
-  const hycol_gw_config* c = gw->config;
-  bool all_seen = true;
-  for (uint32_t j = 0; j < c->motor_count; ++j) {
-    const hycol_gw_joint_state* s = &gw->joint[j];
-    const bool fresh = gw->state_ok[j];
-    gw->q_hat[j] = fresh ? s->q + s->v * (float)gw->state_age_us[j] * 1e-6f : s->q;
-    gw->v_hat[j] = fresh ? s->v : 0.0f;
-    gw->tau_safety[j] = 0.0f;
-    if (!s->seen) all_seen = false;
+  const uint32_t joints = gw->config->motor_count;
+  gw->model_evaluated = gw->all_seen && hycol_evaluate_f32(gw->model, &gw->data, gw->q_hat, gw->v_hat) == HYCOL_OK;
+  if (gw->all_seen && !gw->model_evaluated) fault(gw, HYCOL_GW_FAULT_MODEL);
+  for (uint32_t j = 0; j < joints; ++j) {
+    const float tau = gw->data.tau[j];
+    gw->tau_safety[j] = gw->model_evaluated && is_finite(tau) ? tau : 0.0f;
   }
-  gw->model_evaluated = false;
-  if (!all_seen) return;
-  if (hycol_evaluate_f32(gw->model, &gw->data, gw->q_hat, gw->v_hat) != HYCOL_OK) {
-    fault(gw, HYCOL_GW_FAULT_MODEL);
-    return;
-  }
-  gw->model_evaluated = true;
-  for (uint32_t j = 0; j < c->motor_count; ++j)
-    gw->tau_safety[j] = is_finite(gw->data.tau[j]) ? gw->data.tau[j] : 0.0f;
 }
 
 /* ------------------------------------------------------------ state machine */
 
 static bool ready_to_arm(const hycol_gateway* gw) {
-  if (gw->latched != 0u) return false;
+  if (gw->latched != 0u || !gw->host_fresh) return false;
   for (uint32_t j = 0; j < gw->config->motor_count; ++j)
-    if (gw->joint[j].fresh_ticks < gw->config->rearm_ticks || !gw->command_ok[j]) return false;
+    if (gw->joint[j].fresh_ticks < gw->config->rearm_ticks) return false;
   return true;
 }
 
@@ -273,33 +281,40 @@ static joint_command command_for(const hycol_gateway* gw, uint32_t m) {
   return out;
 }
 
-static int32_t encode_mit(hycol_gateway* gw, uint32_t m, const joint_command* jc, hycol_can_frame* f) {
+/* The frame for motor m, or NULL when its encoder refused the command. */
+static const hycol_can_frame* encode_mit(hycol_gateway* gw, uint32_t m, const joint_command* jc, hycol_can_frame* f) {
   const hycol_gw_motor* mo = &gw->config->motors[m];
+  int32_t r;
   if (jc->stop) {
     gw->motor_mode[m] = false;
-    return hycol_mit_encode_special(mo->id, HYCOL_MIT_EXIT_MOTOR_MODE, f);
-  }
-  if (!gw->motor_mode[m]) {
+    r = hycol_mit_encode_special(mo->id, HYCOL_MIT_EXIT_MOTOR_MODE, f);
+  } else if (!gw->motor_mode[m]) {
     gw->motor_mode[m] = true;
-    return hycol_mit_encode_special(mo->id, HYCOL_MIT_ENTER_MOTOR_MODE, f);
+    r = hycol_mit_encode_special(mo->id, HYCOL_MIT_ENTER_MOTOR_MODE, f);
+  } else {
+    const float g = mo->gear_ratio, d = mo->direction;
+    hycol_mit_command mc;
+    /* SAFE has kp = 0, so the position (the last measured) only keeps the
+     * frame in range. */
+    mc.position = d * (jc->q - mo->zero_offset) * g;
+    mc.velocity = d * jc->v * g;
+    mc.kp = jc->kp / (g * g);
+    mc.kd = jc->kd / (g * g);
+    mc.torque = d * jc->tau / g;
+    r = hycol_mit_encode_command(&mo->mit, mo->id, &mc, f);
   }
-  const float g = mo->gear_ratio, d = mo->direction;
-  hycol_mit_command mc;
-  /* SAFE has kp = 0, so the position (the last measured) only keeps the
-   * frame in range. */
-  mc.position = d * (jc->q - mo->zero_offset) * g;
-  mc.velocity = d * jc->v * g;
-  mc.kp = jc->kp / (g * g);
-  mc.kd = jc->kd / (g * g);
-  mc.torque = d * jc->tau / g;
-  return hycol_mit_encode_command(&mo->mit, mo->id, &mc, f);
+  return r == HYCOL_CAN_OK ? f : NULL;
 }
 
-static int32_t encode_moteus(hycol_gateway* gw, uint32_t m, const joint_command* jc, hycol_can_frame* f) {
+/* A position command fills the motor's prepared frame in place (its layout
+ * never changes); a stop is encoded into f. */
+static const hycol_can_frame* encode_moteus(hycol_gateway* gw, uint32_t m, const joint_command* jc, hycol_can_frame* f) {
   const hycol_gw_config* c = gw->config;
   const hycol_gw_motor* mo = &c->motors[m];
-  const hycol_moteus_address addr = {c->moteus_source, mo->id, 0u};
-  if (jc->stop) return hycol_moteus_encode_stop(&addr, true, f);
+  if (jc->stop) {
+    const hycol_moteus_address addr = {c->moteus_source, mo->id, 0u};
+    return hycol_moteus_encode_stop(&addr, true, f) == HYCOL_CAN_OK ? f : NULL;
+  }
   const float g = mo->gear_ratio, d = mo->direction;
   hycol_moteus_position_command mc;
   mc.position = jc->hold ? __builtin_nanf("") : d * (jc->q - mo->zero_offset) * g / TWO_PI;
@@ -314,9 +329,9 @@ static int32_t encode_moteus(hycol_gateway* gw, uint32_t m, const joint_command*
     mc.kp_scale = clampf(jc->kp / (g * g) * TWO_PI / mo->moteus_kp, 0.0f, 1.0f);
     mc.kd_scale = clampf(jc->kd / (g * g) * TWO_PI / mo->moteus_kd, 0.0f, 1.0f);
   }
-  mc.watchdog_timeout = (float)c->reply_timeout_us * 4e-6f;
-  static const hycol_moteus_position_format kFormat = HYCOL_GW_MOTEUS_FORMAT;
-  return hycol_moteus_encode_position(&addr, &mc, &kFormat, true, f);
+  mc.watchdog_timeout = gw->moteus_watchdog_s;
+  hycol_moteus_position_layout* layout = &gw->moteus_command[m];
+  return hycol_moteus_fill_position(layout, &mc) == HYCOL_CAN_OK ? &layout->frame : NULL;
 }
 
 static void send(hycol_gateway* gw, const hycol_board* b, uint8_t bus, const hycol_can_frame* f) {
@@ -342,14 +357,15 @@ static void send_motors(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
       if (gw->next_send_us[m] > now) continue;
       const joint_command jc = command_for(gw, m);
       hycol_can_frame f;
-      const int32_t r = c->motors[m].protocol == HYCOL_GW_MIT ? encode_mit(gw, m, &jc, &f) : encode_moteus(gw, m, &jc, &f);
-      if (r != HYCOL_CAN_OK) {
+      const hycol_can_frame* out =
+          c->motors[m].protocol == HYCOL_GW_MIT ? encode_mit(gw, m, &jc, &f) : encode_moteus(gw, m, &jc, &f);
+      if (out == NULL) {
         /* Every value was checked or clamped: an encoder error is a bug or
          * corrupt configuration, and the motor gets nothing rather than a guess. */
         fault(gw, HYCOL_GW_FAULT_MODEL);
       } else {
         gw->tau_sent[c->motors[m].joint] = jc.stop ? 0.0f : jc.tau;
-        send(gw, b, bus, &f);
+        send(gw, b, bus, out);
       }
       gw->next_send_us[m] = now + c->motors[m].period_us;
       gw->next_slot[bus] = (uint8_t)(slot + 1u < count ? slot + 1u : 0u);
@@ -358,33 +374,30 @@ static void send_motors(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
   }
 }
 
-/* True when it sent a frame. */
+/* True when it sent a frame. Written straight into the frame: no state
+ * struct in between. */
 static bool send_host_state(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
   const hycol_gw_config* c = gw->config;
   if (now < gw->next_state_us) return false;
-  const uint32_t frames = ((uint32_t)c->motor_count + HYCOL_HOST_JOINTS_PER_FRAME - 1u) / HYCOL_HOST_JOINTS_PER_FRAME;
+  const uint32_t joints = c->motor_count;
+  const uint32_t frames = (joints + HYCOL_HOST_JOINTS_PER_FRAME - 1u) / HYCOL_HOST_JOINTS_PER_FRAME;
   const uint32_t first = (uint32_t)gw->state_frame * HYCOL_HOST_JOINTS_PER_FRAME;
-  hycol_host_state s;
-  memset(&s, 0, sizeof s);
-  s.first = (uint8_t)first;
-  s.count = (uint8_t)((uint32_t)c->motor_count - first < HYCOL_HOST_JOINTS_PER_FRAME ? (uint32_t)c->motor_count - first
-                                                                                     : HYCOL_HOST_JOINTS_PER_FRAME);
-  s.state = (uint8_t)gw->state;
-  s.sequence = gw->command_sequence;
-  s.faults = gw->latched;
-  for (uint32_t k = 0; k < s.count; ++k) {
-    const hycol_gw_joint_state* js = &gw->joint[first + k];
-    const float nan = __builtin_nanf("");
-    s.joint[k].q = js->seen ? js->q : nan;
-    s.joint[k].v = js->seen ? js->v : nan;
-    s.joint[k].tau = js->seen ? js->tau : nan;
-    const uint64_t age = js->seen ? now - js->time_us : 0xFFFFFFFFu;
-    s.joint[k].age_us = age > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)age;
-  }
+  const uint32_t count = joints - first < HYCOL_HOST_JOINTS_PER_FRAME ? joints - first : HYCOL_HOST_JOINTS_PER_FRAME;
   hycol_can_frame f;
-  hycol_host_encode_state(&s, c->host_state_id, &f);
+  hycol_host_state_header(&f, c->host_state_id, (uint8_t)first, (uint8_t)count, (uint8_t)gw->state,
+                          gw->command_sequence, gw->latched);
+  const float nan = __builtin_nanf("");
+  for (uint32_t k = 0; k < count; ++k) {
+    const hycol_gw_joint_state* js = &gw->joint[first + k];
+    if (js->seen) {
+      const uint64_t age = now - js->time_us;
+      hycol_host_state_joint(&f, k, js->q, js->v, js->tau, age > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)age);
+    } else {
+      hycol_host_state_joint(&f, k, nan, nan, nan, 0xFFFFFFFFu);
+    }
+  }
   send(gw, b, c->host_bus, &f);
-  gw->state_frame = (uint8_t)((gw->state_frame + 1u) % frames);
+  gw->state_frame = (uint8_t)(gw->state_frame + 1u < frames ? gw->state_frame + 1u : 0u);
   gw->next_state_us = now + c->state_period_us / frames;
   return true;
 }
@@ -431,7 +444,7 @@ void hycol_gw_tick(hycol_gateway* gw, const hycol_board* b) {
   gw->last_tick_us = now;
   ++gw->ticks;
   receive_all(gw, b, now);
-  check_timeouts(gw, now);
+  update_joints(gw, now);
   evaluate_model(gw);
   step_state(gw);
   send_motors(gw, b, now);

@@ -54,30 +54,33 @@ int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_co
   const uint8_t first = d[0], count = d[3];
   if (count == 0u || count > HYCOL_HOST_JOINTS_PER_FRAME || (uint32_t)first + count > joint_count)
     return HYCOL_CAN_ERR_RANGE;
-  hycol_host_command c;
-  c.first = first;
-  c.count = count;
-  c.sequence = d[1];
-  c.flags = d[2];
-  static const float kLsb[5] = {HYCOL_HOST_Q_LSB, HYCOL_HOST_V_LSB, HYCOL_HOST_KP_LSB, HYCOL_HOST_KD_LSB,
-                                HYCOL_HOST_TAU_LSB};
-  for (uint32_t k = 0; k < HYCOL_HOST_JOINTS_PER_FRAME; ++k) {
-    float value[5] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
-    if (k < count) {
-      for (uint32_t f = 0; f < 5u; ++f) {
-        const int16_t n = get_i16(d + COMMAND_HEADER + COMMAND_STRIDE * k + 2u * f);
-        if (n == HYCOL_HOST_NO_VALUE) return HYCOL_CAN_ERR_RANGE;
-        value[f] = (float)n * kLsb[f];
-      }
-      if (value[2] < 0.0f || value[3] < 0.0f) return HYCOL_CAN_ERR_RANGE;
+  /* Every count checked on the bytes before anything is written (on error
+   * *out is untouched, and there is no copy to make): 0x8000 (little-endian
+   * 00 80) anywhere, a sign bit in kp (bytes 4..5) or kd (6..7). */
+  for (uint32_t k = 0; k < count; ++k) {
+    const uint8_t* p = d + COMMAND_HEADER + COMMAND_STRIDE * k;
+    if ((p[5] | p[7]) >= 0x80u) return HYCOL_CAN_ERR_RANGE;
+    for (uint32_t f = 0; f < 10u; f += 2u) {
+      if (p[f] == 0x00u && p[f + 1u] == 0x80u) return HYCOL_CAN_ERR_RANGE;
     }
-    c.joint[k].q = value[0];
-    c.joint[k].v = value[1];
-    c.joint[k].kp = value[2];
-    c.joint[k].kd = value[3];
-    c.joint[k].tau = value[4];
   }
-  *out = c;
+  out->first = first;
+  out->count = count;
+  out->sequence = d[1];
+  out->flags = d[2];
+  for (uint32_t k = 0; k < HYCOL_HOST_JOINTS_PER_FRAME; ++k) {
+    hycol_host_joint_command* j = &out->joint[k];
+    if (k >= count) {
+      j->q = j->v = j->kp = j->kd = j->tau = 0.0f;
+      continue;
+    }
+    const uint8_t* p = d + COMMAND_HEADER + COMMAND_STRIDE * k;
+    j->q = (float)get_i16(p) * HYCOL_HOST_Q_LSB;
+    j->v = (float)get_i16(p + 2) * HYCOL_HOST_V_LSB;
+    j->kp = (float)get_i16(p + 4) * HYCOL_HOST_KP_LSB;
+    j->kd = (float)get_i16(p + 6) * HYCOL_HOST_KD_LSB;
+    j->tau = (float)get_i16(p + 8) * HYCOL_HOST_TAU_LSB;
+  }
   return HYCOL_CAN_OK;
 }
 
@@ -109,25 +112,39 @@ int32_t hycol_host_encode_command(const hycol_host_command* command, uint32_t id
   return HYCOL_CAN_OK;
 }
 
-void hycol_host_encode_state(const hycol_host_state* state, uint32_t id, hycol_can_frame* out) {
-  memset(out, 0, sizeof *out);
+void hycol_host_state_header(hycol_can_frame* out, uint32_t id, uint8_t first, uint8_t count, uint8_t state,
+                             uint8_t sequence, uint32_t faults) {
+  if (count > HYCOL_HOST_JOINTS_PER_FRAME) count = HYCOL_HOST_JOINTS_PER_FRAME;
   out->id = id;
   out->len = HYCOL_CAN_MAX_LEN;
   out->flags = (uint8_t)(HYCOL_CAN_FD | HYCOL_CAN_BRS | (id > 0x7FFu ? HYCOL_CAN_EXTENDED : 0u));
-  const uint8_t count = state->count > HYCOL_HOST_JOINTS_PER_FRAME ? HYCOL_HOST_JOINTS_PER_FRAME : state->count;
-  out->data[0] = state->first;
-  out->data[1] = state->state;
+  out->data[0] = first;
+  out->data[1] = state;
   out->data[2] = count;
-  out->data[3] = state->sequence;
-  put_u32(out->data + 4, state->faults);
+  out->data[3] = sequence;
+  put_u32(out->data + 4, faults);
+  /* The joints' bytes are each written by hycol_host_state_joint; only the
+   * unused rest is cleared. */
+  const uint32_t used = STATE_HEADER + STATE_STRIDE * (uint32_t)count;
+  memset(out->data + used, 0, HYCOL_CAN_MAX_LEN - used);
+}
+
+void hycol_host_state_joint(hycol_can_frame* out, uint32_t k, float q, float v, float tau, uint32_t age_us) {
+  if (k >= HYCOL_HOST_JOINTS_PER_FRAME) return;
+  uint8_t* p = out->data + STATE_HEADER + STATE_STRIDE * k;
+  put_u16(p, (uint16_t)to_count_saturated(q, 1.0f / HYCOL_HOST_Q_LSB));
+  put_u16(p + 2, (uint16_t)to_count_saturated(v, 1.0f / HYCOL_HOST_V_LSB));
+  put_u16(p + 4, (uint16_t)to_count_saturated(tau, 1.0f / HYCOL_HOST_TAU_LSB));
+  const uint32_t age = age_us / 10u;
+  put_u16(p + 6, (uint16_t)(age > 0xFFFFu ? 0xFFFFu : age));
+}
+
+void hycol_host_encode_state(const hycol_host_state* state, uint32_t id, hycol_can_frame* out) {
+  const uint8_t count = state->count > HYCOL_HOST_JOINTS_PER_FRAME ? HYCOL_HOST_JOINTS_PER_FRAME : state->count;
+  hycol_host_state_header(out, id, state->first, count, state->state, state->sequence, state->faults);
   for (uint32_t k = 0; k < count; ++k) {
-    uint8_t* p = out->data + STATE_HEADER + STATE_STRIDE * k;
     const hycol_host_joint_state* j = &state->joint[k];
-    put_u16(p, (uint16_t)to_count_saturated(j->q, 1.0f / HYCOL_HOST_Q_LSB));
-    put_u16(p + 2, (uint16_t)to_count_saturated(j->v, 1.0f / HYCOL_HOST_V_LSB));
-    put_u16(p + 4, (uint16_t)to_count_saturated(j->tau, 1.0f / HYCOL_HOST_TAU_LSB));
-    const uint32_t age = j->age_us / 10u;
-    put_u16(p + 6, (uint16_t)(age > 0xFFFFu ? 0xFFFFu : age));
+    hycol_host_state_joint(out, k, j->q, j->v, j->tau, j->age_us);
   }
 }
 

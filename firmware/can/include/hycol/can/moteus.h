@@ -111,6 +111,27 @@ int32_t hycol_moteus_encode_position(const hycol_moteus_address* addr,
                                      const hycol_moteus_position_command* command,
                                      const hycol_moteus_position_format* format, bool query,
                                      hycol_can_frame* out);
+/* The same command in two steps, for a sender that sends the same registers
+ * at the same resolutions every time (the gateway, every motor period): the
+ * layout (subframe headers, the query, NOP padding, id and flags) is encoded
+ * once, then each command only writes its values where they go. Same bytes
+ * and same errors as hycol_moteus_encode_position. fill converts every value
+ * before it writes any: on error the frame still holds the last good
+ * command. */
+typedef struct {
+  hycol_can_frame frame;
+  uint8_t offset[6]; /* first byte of each value (position, velocity, feed-forward, kp, kd, watchdog); 0: not sent */
+  uint8_t res[6];    /* hycol_moteus_res of each */
+  uint8_t width[6];  /* its bytes; 0: not sent */
+  float per_unit[6]; /* integer registers: counts per unit */
+  int32_t max[6];    /* integer registers: the largest count; 0: float */
+} hycol_moteus_position_layout;
+
+int32_t hycol_moteus_prepare_position(const hycol_moteus_address* addr, const hycol_moteus_position_format* format,
+                                      bool query, hycol_moteus_position_layout* out);
+int32_t hycol_moteus_fill_position(hycol_moteus_position_layout* layout,
+                                   const hycol_moteus_position_command* command);
+
 int32_t hycol_moteus_encode_stop(const hycol_moteus_address* addr, bool query, hycol_can_frame* out);
 int32_t hycol_moteus_encode_brake(const hycol_moteus_address* addr, bool query, hycol_can_frame* out);
 

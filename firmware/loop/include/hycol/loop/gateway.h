@@ -94,6 +94,8 @@ typedef struct {
   hycol_host_joint_command command[HYCOL_MAX_JOINTS];
   uint64_t command_time_us[HYCOL_MAX_JOINTS];
   bool command_seen[HYCOL_MAX_JOINTS];
+  bool commands_seen;          /* every joint's (receive_host) */
+  uint64_t command_oldest_us;  /* the oldest joint command's time (receive_host) */
   uint8_t command_sequence;
   uint8_t pending_flags; /* host flags not yet acted on */
   float q_hat[HYCOL_MAX_JOINTS], v_hat[HYCOL_MAX_JOINTS];
@@ -101,16 +103,21 @@ typedef struct {
   bool model_evaluated; /* this tick: every joint had been heard from and the model ran */
   float tau_sent[HYCOL_MAX_JOINTS];   /* joint side, last command sent */
   uint64_t next_send_us[HYCOL_GW_MAX_MOTORS];
-  /* Per tick, from the clock read at its start (check_timeouts): */
+  /* Per tick, from the clock read at its start (update_joints): */
   bool state_ok[HYCOL_MAX_JOINTS];     /* seen, and no older than reply_timeout_us */
-  bool command_ok[HYCOL_MAX_JOINTS];   /* seen, and no older than host_timeout_us */
-  uint32_t state_age_us[HYCOL_MAX_JOINTS]; /* capped at max_extrapolation_us */
+  bool host_fresh; /* every joint commanded, the oldest command no older than host_timeout_us */
+  bool all_seen;                       /* every joint has been heard from since boot */
   /* Per bus, from the configuration (init): its motors in configuration
    * order, and whose turn it is. */
   uint8_t bus_motor[HYCOL_GW_MAX_BUSES][HYCOL_GW_MAX_MOTORS];
   uint8_t bus_motor_count[HYCOL_GW_MAX_BUSES];
   uint8_t next_slot[HYCOL_GW_MAX_BUSES]; /* round robin per bus */
+  uint8_t motor_by_id[HYCOL_GW_MAX_BUSES][256]; /* the motor with that id on that bus; 0xFF: none */
   bool motor_mode[HYCOL_GW_MAX_MOTORS];  /* MIT: motor mode entered */
+  /* moteus: each motor's position command, laid out at init and refilled
+   * with every command (hycol_moteus_prepare_position). */
+  hycol_moteus_position_layout moteus_command[HYCOL_GW_MAX_MOTORS];
+  float moteus_watchdog_s; /* the servo's own timeout: four reply timeouts */
   uint64_t next_state_us, next_telemetry_us;
   uint8_t state_frame; /* which host state frame goes next */
 } hycol_gateway;

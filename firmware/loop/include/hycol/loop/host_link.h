@@ -69,6 +69,12 @@ int32_t hycol_host_encode_command(const hycol_host_command* command, uint32_t id
 /* Values are saturated to the int16 range (NaN: 0x8000): a state report
  * never fails. */
 void hycol_host_encode_state(const hycol_host_state* state, uint32_t id, hycol_can_frame* out);
+/* The same frame written in place, joint by joint, for a sender that has
+ * the values elsewhere (the gateway): the header (count capped at 6, the
+ * bytes after the last joint cleared), then each joint k < count. */
+void hycol_host_state_header(hycol_can_frame* out, uint32_t id, uint8_t first, uint8_t count, uint8_t state,
+                             uint8_t sequence, uint32_t faults);
+void hycol_host_state_joint(hycol_can_frame* out, uint32_t k, float q, float v, float tau, uint32_t age_us);
 int32_t hycol_host_decode_state(const hycol_can_frame* frame, hycol_host_state* out);
 
 #ifdef __cplusplus
