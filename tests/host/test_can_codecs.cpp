@@ -625,6 +625,49 @@ TEST(CanMoteus, EveryPrefixOfTheDocumentedReplyIsHandled) {
   }
 }
 
+// An independent statement of the moteus value encoding (the protocol's
+// resolution table; round half away from zero; refused outside ±max or
+// non-finite but for a NaN position): the error a command should give and
+// the bits each value should have.
+constexpr double kPerUnit[6][3] = {{100.0, 10000.0, 100000.0},    {10.0, 4000.0, 100000.0},
+                                   {2.0, 100.0, 1000.0},          {127.0, 32767.0, 2147483647.0},
+                                   {127.0, 32767.0, 2147483647.0}, {100.0, 1000.0, 1000000.0}};
+constexpr double kMaxCount[3] = {127.0, 32767.0, 2147483647.0};
+
+hycol_moteus_res res_of(const hycol_moteus_position_format& f, int i) {
+  const hycol_moteus_res r[6] = {f.position, f.velocity, f.feedforward_torque, f.kp_scale, f.kd_scale, f.watchdog_timeout};
+  return r[i];
+}
+
+std::int32_t reference_rc(const hycol_moteus_position_format& f, const float* v) {
+  for (int i = 3; i < 5; ++i)
+    if (res_of(f, i) != HYCOL_MOTEUS_IGNORE && std::isfinite(v[i]) && !(v[i] >= 0.0f && v[i] <= 1.0f))
+      return HYCOL_CAN_ERR_RANGE;
+  if (res_of(f, 5) != HYCOL_MOTEUS_IGNORE && std::isfinite(v[5]) && v[5] < 0.0f) return HYCOL_CAN_ERR_RANGE;
+  for (int i = 0; i < 6; ++i) {
+    const hycol_moteus_res r = res_of(f, i);
+    if (r == HYCOL_MOTEUS_IGNORE) continue;
+    if (!std::isfinite(v[i]) && !(i == 0 && std::isnan(v[i]))) return HYCOL_CAN_ERR_NOT_FINITE;
+    if (r == HYCOL_MOTEUS_F32 || std::isnan(v[i])) continue;
+    const float scaled = v[i] * static_cast<float>(kPerUnit[i][r]);  // the product in float, as sent
+    if (std::abs(std::round(static_cast<double>(scaled))) > kMaxCount[r]) return HYCOL_CAN_ERR_RANGE;
+  }
+  return HYCOL_CAN_OK;
+}
+
+std::uint32_t reference_bits(const hycol_moteus_position_format& f, int i, float x) {
+  const hycol_moteus_res r = res_of(f, i);
+  std::uint32_t bits = 0;
+  if (r == HYCOL_MOTEUS_F32) {
+    std::memcpy(&bits, &x, 4);
+    return bits;
+  }
+  const std::uint32_t mask = r == HYCOL_MOTEUS_INT8 ? 0xFFu : r == HYCOL_MOTEUS_INT16 ? 0xFFFFu : 0xFFFFFFFFu;
+  if (std::isnan(x)) return static_cast<std::uint32_t>(-static_cast<std::int64_t>(kMaxCount[r]) - 1) & mask;
+  const double count = std::round(static_cast<double>(x * static_cast<float>(kPerUnit[i][r])));
+  return static_cast<std::uint32_t>(static_cast<std::int64_t>(count)) & mask;
+}
+
 // The gateway's path: a layout prepared once and refilled per command gives
 // the bytes and errors of hycol_moteus_encode_position, and a refused
 // command leaves the last good frame in place.
@@ -661,6 +704,16 @@ TEST(CanMoteus, PreparedCommandIsTheEncodedOne) {
         hycol_can_frame encoded = sentinel_frame();
         const int32_t expected = hycol_moteus_encode_position(&kHostToServo1, &c, &fmt, query, &encoded);
         ASSERT_EQ(hycol_moteus_fill_position(&layout, &c), expected) << k;
+        ASSERT_EQ(reference_rc(fmt, v), expected) << k;
+        if (expected == HYCOL_CAN_OK) {
+          for (int i = 0; i < 6; ++i) {
+            if (layout.width[i] == 0) continue;
+            std::uint32_t raw = 0;
+            for (int b = 0; b < layout.width[i]; ++b)
+              raw |= static_cast<std::uint32_t>(layout.frame.data[layout.offset[i] + b]) << (8 * b);
+            ASSERT_EQ(raw, reference_bits(fmt, i, v[i])) << k << " value " << i;
+          }
+        }
         if (expected == HYCOL_CAN_OK) {
           ASSERT_TRUE(same_frame(layout.frame, encoded)) << k;
           last_good = layout.frame;

@@ -9,7 +9,8 @@
  * The world around the gateway runs between ticks, outside the counts: each
  * driver answers every command it is sent (MIT or moteus) with a joint
  * position that sweeps its leg back and forth, the controller streams its
- * two command frames every host period (the state period) asking to arm.
+ * two command frames every host period (the state period), one per tick as
+ * the host bus carries them, asking to arm.
  * Phases (docs/performance.md):
  *   boot     until ARMED (rearm_ticks of clean replies);
  *   armed    TICKS ticks of that traffic: typical (mean) and worst (max);
@@ -77,17 +78,26 @@ static void push(bench_board* b, uint8_t bus, const hycol_can_frame* f) {
   ++q->count;
 }
 
+/* The frame's header and its len data bytes, as a CAN controller's driver
+ * copies a message (an FDCAN element is two header words and the data). */
+static void copy_frame(hycol_can_frame* to, const hycol_can_frame* from) {
+  to->id = from->id;
+  to->len = from->len;
+  to->flags = from->flags;
+  memcpy(to->data, from->data, from->len <= HYCOL_CAN_MAX_LEN ? from->len : HYCOL_CAN_MAX_LEN);
+}
+
 static int32_t board_send(void* context, uint8_t bus, const hycol_can_frame* frame) {
   bench_board* b = (bench_board*)context;
   if (b->sent_count[bus] == SENT_MAX) return HYCOL_BOARD_BUSY;
-  b->sent[bus][b->sent_count[bus]++] = *frame;
+  copy_frame(&b->sent[bus][b->sent_count[bus]++], frame);
   return 0;
 }
 
 static int32_t board_receive(void* context, uint8_t bus, hycol_can_frame* frame) {
   queue* q = &((bench_board*)context)->rx[bus];
   if (q->count == 0u) return 0;
-  *frame = q->frame[q->head];
+  copy_frame(frame, &q->frame[q->head]);
   q->head = (q->head + 1u) % QUEUE;
   --q->count;
   return 1;
@@ -168,23 +178,37 @@ static void drivers_answer(uint32_t tick) {
   }
 }
 
-static void host_commands(uint8_t flags) {
+/* The controller's command frame for joints first.. (six at most). */
+static void host_command(uint8_t first, uint8_t flags) {
   const hycol_gw_config* c = &CONFIG;
-  for (uint8_t first = 0; first < c->motor_count; first = (uint8_t)(first + HYCOL_HOST_JOINTS_PER_FRAME)) {
-    hycol_host_command cmd;
-    memset(&cmd, 0, sizeof cmd);
-    cmd.first = first;
-    const uint32_t left = (uint32_t)c->motor_count - first;
-    cmd.count = (uint8_t)(left < HYCOL_HOST_JOINTS_PER_FRAME ? left : HYCOL_HOST_JOINTS_PER_FRAME);
-    cmd.flags = flags;
-    for (uint32_t k = 0; k < cmd.count; ++k) {
-      cmd.joint[k].kp = 2.0f;
-      cmd.joint[k].kd = 0.05f;
-      cmd.joint[k].tau = 0.1f;
-    }
-    hycol_can_frame f;
-    if (hycol_host_encode_command(&cmd, c->host_command_id, &f) == HYCOL_CAN_OK) push(&world, c->host_bus, &f);
+  hycol_host_command cmd;
+  memset(&cmd, 0, sizeof cmd);
+  cmd.first = first;
+  const uint32_t left = (uint32_t)c->motor_count - first;
+  cmd.count = (uint8_t)(left < HYCOL_HOST_JOINTS_PER_FRAME ? left : HYCOL_HOST_JOINTS_PER_FRAME);
+  cmd.flags = flags;
+  for (uint32_t k = 0; k < cmd.count; ++k) {
+    cmd.joint[k].kp = 2.0f;
+    cmd.joint[k].kd = 0.05f;
+    cmd.joint[k].tau = 0.1f;
   }
+  hycol_can_frame f;
+  if (hycol_host_encode_command(&cmd, c->host_command_id, &f) == HYCOL_CAN_OK) push(&world, c->host_bus, &f);
+}
+
+/* Every command frame at once. */
+static void host_commands(uint8_t flags) {
+  for (uint8_t first = 0; first < CONFIG.motor_count; first = (uint8_t)(first + HYCOL_HOST_JOINTS_PER_FRAME))
+    host_command(first, flags);
+}
+
+/* The controller's stream as the host bus carries it: its frames one after
+ * the other from the start of each host period, at most one per tick (a
+ * 64-byte frame takes longer than a tick, frames_per_tick). */
+static void host_stream(uint32_t tick, uint32_t period_ticks, uint8_t flags) {
+  const uint32_t k = tick % period_ticks;
+  const uint32_t first = k * HYCOL_HOST_JOINTS_PER_FRAME;
+  if (first < CONFIG.motor_count) host_command((uint8_t)first, flags);
 }
 
 typedef struct {
@@ -286,7 +310,7 @@ int main(void) {
   /* boot: every driver answers; the controller asks to arm. */
   const uint32_t boot_limit = c->rearm_ticks + 200u;
   while (gw.state != HYCOL_GW_ARMED && tick < boot_limit) {
-    if (tick % host_period_ticks == 0u) host_commands(HYCOL_HOST_ARM);
+    host_stream(tick, host_period_ticks, HYCOL_HOST_ARM);
     measure_tick(&boot);
     world.now += c->tick_us;
     drivers_answer(++tick);
@@ -301,7 +325,7 @@ int main(void) {
   /* armed: the streaming traffic. */
   profile_mark(1u);
   for (uint32_t k = 0; k < TICKS; ++k) {
-    if (tick % host_period_ticks == 0u) host_commands(0u);
+    host_stream(tick, host_period_ticks, 0u);
     measure_tick(&armed);
     world.now += c->tick_us;
     drivers_answer(++tick);

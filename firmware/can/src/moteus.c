@@ -214,6 +214,7 @@ int32_t hycol_moteus_prepare_position(const hycol_moteus_address* addr, const hy
     layout.width[i] = 0u;
     layout.per_unit[i] = 0.0f;
     layout.max[i] = 0;
+    layout.bound[i] = 0.0f;
     if (res[i] == HYCOL_MOTEUS_IGNORE) continue;
     if (i == 5u) {
       put_header(&w, kWrite, res[i], 1u, HYCOL_MOTEUS_REG_CMD_WATCHDOG);
@@ -226,6 +227,9 @@ int32_t hycol_moteus_prepare_position(const hycol_moteus_address* addr, const hy
     layout.width[i] = (uint8_t)kWidth[(uint32_t)res[i]];
     layout.per_unit[i] = res[i] == HYCOL_MOTEUS_F32 ? 0.0f : kCountsPerUnit[kPositionKinds[i]][(uint32_t)res[i]];
     layout.max[i] = res[i] == HYCOL_MOTEUS_F32 ? 0 : kIntMax[(uint32_t)res[i]];
+    /* max + 1/2 (exact for int8 and int16; 2^31 for int32, where float has
+     * nothing between 2^31 - 128 and 2^31). */
+    layout.bound[i] = res[i] == HYCOL_MOTEUS_F32 ? 0.0f : (float)kIntMax[(uint32_t)res[i]] + 0.5f;
     put_le(&w, 0u, kWidth[(uint32_t)res[i]]);
   }
   if (query) put_query(&w);
@@ -240,29 +244,42 @@ int32_t hycol_moteus_fill_position(hycol_moteus_position_layout* layout,
   if (layout == 0 || command == 0) return HYCOL_CAN_ERR_ARGUMENT;
   const float value[POSITION_VALUES] = {command->position, command->velocity, command->feedforward_torque,
                                         command->kp_scale, command->kd_scale, command->watchdog_timeout};
-  /* Scales above 1 would amplify the configured gains, below 0 invert them. */
+  /* Scales above 1 would amplify the configured gains, below 0 invert them
+   * (non-finite ones are refused below). */
   for (uint32_t i = 3u; i < 5u; ++i) {
-    if (layout->offset[i] != 0u && is_finite(value[i]) && !(value[i] >= 0.0f && value[i] <= 1.0f))
+    if (!(value[i] >= 0.0f && value[i] <= 1.0f) && layout->width[i] != 0u && is_finite(value[i]))
       return HYCOL_CAN_ERR_RANGE;
   }
-  if (layout->offset[5] != 0u && is_finite(value[5]) && value[5] < 0.0f) return HYCOL_CAN_ERR_RANGE;
+  if (value[5] < 0.0f && layout->width[5] != 0u && is_finite(value[5])) return HYCOL_CAN_ERR_RANGE;
   /* Every value converted before any is written: on error the frame keeps
-   * its last good command. The scale and limit of each come with the layout
-   * (this runs for every command a gateway sends). */
+   * its last good command. This runs for every command a gateway sends: the
+   * scale and bound of each value come with the layout, and the common case
+   * (an integer register, the value inside its range) costs one product and
+   * two comparisons before the rounding. */
   uint32_t bits[POSITION_VALUES];
   for (uint32_t i = 0; i < POSITION_VALUES; ++i) {
     bits[i] = 0u;
     if (layout->width[i] == 0u) continue;
     const float x = value[i];
     const int32_t max = layout->max[i];
-    if (!is_finite(x)) {
+    const float scaled = x * layout->per_unit[i];
+    if (max != 0 && scaled > -layout->bound[i] && scaled < layout->bound[i]) {
+      /* |scaled| < max + 1/2: rounds inside ±max, and fits the cast. */
+      int32_t count = (int32_t)scaled; /* toward zero; the fraction is exact in float */
+      const float frac = scaled - (float)count;
+      if (frac >= 0.5f) {
+        ++count;
+      } else if (frac <= -0.5f) {
+        --count;
+      }
+      bits[i] = (uint32_t)count;
+    } else if (!is_finite(x)) {
       if (x == x || i != 0u) return HYCOL_CAN_ERR_NOT_FINITE; /* NaN means "hold" only for the position */
       bits[i] = max != 0 ? (uint32_t)(-max - 1) : float_bits(x);
     } else if (max == 0) {
       bits[i] = float_bits(x);
     } else {
-      const int32_t rc = integer_bits(x, layout->per_unit[i], max, &bits[i]);
-      if (rc != HYCOL_CAN_OK) return rc;
+      return HYCOL_CAN_ERR_RANGE;
     }
   }
   for (uint32_t i = 0; i < POSITION_VALUES; ++i) {

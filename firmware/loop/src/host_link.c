@@ -40,11 +40,21 @@ static int32_t to_count(float x, float lsb, int16_t* out) {
  * costs 14 cycles on a Cortex-M4F and this runs for every joint of every
  * state frame. */
 static int16_t to_count_saturated(float x, float per_unit) {
-  if (x != x) return (int16_t)HYCOL_HOST_NO_VALUE;
   const float c = x * per_unit;
-  if (c >= 32767.0f) return 32767;
-  if (c <= -32767.0f) return -32767;
-  return (int16_t)(c < 0.0f ? c - 0.5f : c + 0.5f);
+  if (c > -32767.0f && c < 32767.0f) return (int16_t)(c < 0.0f ? c - 0.5f : c + 0.5f); /* the common case first */
+  if (x != x) return (int16_t)HYCOL_HOST_NO_VALUE;
+  return c > 0.0f ? 32767 : -32767;
+}
+
+/* The frame's 16-bit counts, in the frame's byte order (little-endian).
+ * One block copy on a little-endian core (the gateway decodes a host frame
+ * every tick), byte by byte elsewhere. */
+static void get_counts(const uint8_t* p, uint32_t n, int16_t* out) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  memcpy(out, p, 2u * n);
+#else
+  for (uint32_t i = 0; i < n; ++i) out[i] = get_i16(p + 2u * i);
+#endif
 }
 
 int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_count, hycol_host_command* out) {
@@ -54,15 +64,15 @@ int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_co
   const uint8_t first = d[0], count = d[3];
   if (count == 0u || count > HYCOL_HOST_JOINTS_PER_FRAME || (uint32_t)first + count > joint_count)
     return HYCOL_CAN_ERR_RANGE;
-  /* Every count checked on the bytes before anything is written (on error
-   * *out is untouched, and there is no copy to make): 0x8000 (little-endian
-   * 00 80) anywhere, a sign bit in kp (bytes 4..5) or kd (6..7). */
-  for (uint32_t k = 0; k < count; ++k) {
-    const uint8_t* p = d + COMMAND_HEADER + COMMAND_STRIDE * k;
-    if ((p[5] | p[7]) >= 0x80u) return HYCOL_CAN_ERR_RANGE;
-    for (uint32_t f = 0; f < 10u; f += 2u) {
-      if (p[f] == 0x00u && p[f + 1u] == 0x80u) return HYCOL_CAN_ERR_RANGE;
-    }
+  /* Every count checked before anything is written: on error *out is
+   * untouched. */
+  int16_t n[HYCOL_HOST_JOINTS_PER_FRAME * 5u];
+  const uint32_t values = 5u * count;
+  get_counts(d + COMMAND_HEADER, values, n);
+  for (uint32_t i = 0; i < values; i += 5u) {
+    if (n[i] == HYCOL_HOST_NO_VALUE || n[i + 1u] == HYCOL_HOST_NO_VALUE || n[i + 2u] < 0 || n[i + 3u] < 0 ||
+        n[i + 4u] == HYCOL_HOST_NO_VALUE)
+      return HYCOL_CAN_ERR_RANGE; /* 0x8000 "no value", or a negative gain (0x8000 included) */
   }
   out->first = first;
   out->count = count;
@@ -74,12 +84,12 @@ int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_co
       j->q = j->v = j->kp = j->kd = j->tau = 0.0f;
       continue;
     }
-    const uint8_t* p = d + COMMAND_HEADER + COMMAND_STRIDE * k;
-    j->q = (float)get_i16(p) * HYCOL_HOST_Q_LSB;
-    j->v = (float)get_i16(p + 2) * HYCOL_HOST_V_LSB;
-    j->kp = (float)get_i16(p + 4) * HYCOL_HOST_KP_LSB;
-    j->kd = (float)get_i16(p + 6) * HYCOL_HOST_KD_LSB;
-    j->tau = (float)get_i16(p + 8) * HYCOL_HOST_TAU_LSB;
+    const int16_t* c = n + 5u * k;
+    j->q = (float)c[0] * HYCOL_HOST_Q_LSB;
+    j->v = (float)c[1] * HYCOL_HOST_V_LSB;
+    j->kp = (float)c[2] * HYCOL_HOST_KP_LSB;
+    j->kd = (float)c[3] * HYCOL_HOST_KD_LSB;
+    j->tau = (float)c[4] * HYCOL_HOST_TAU_LSB;
   }
   return HYCOL_CAN_OK;
 }
@@ -132,11 +142,16 @@ void hycol_host_state_header(hycol_can_frame* out, uint32_t id, uint8_t first, u
 void hycol_host_state_joint(hycol_can_frame* out, uint32_t k, float q, float v, float tau, uint32_t age_us) {
   if (k >= HYCOL_HOST_JOINTS_PER_FRAME) return;
   uint8_t* p = out->data + STATE_HEADER + STATE_STRIDE * k;
-  put_u16(p, (uint16_t)to_count_saturated(q, 1.0f / HYCOL_HOST_Q_LSB));
-  put_u16(p + 2, (uint16_t)to_count_saturated(v, 1.0f / HYCOL_HOST_V_LSB));
-  put_u16(p + 4, (uint16_t)to_count_saturated(tau, 1.0f / HYCOL_HOST_TAU_LSB));
   const uint32_t age = age_us / 10u;
-  put_u16(p + 6, (uint16_t)(age > 0xFFFFu ? 0xFFFFu : age));
+  const uint16_t n[4] = {(uint16_t)to_count_saturated(q, 1.0f / HYCOL_HOST_Q_LSB),
+                         (uint16_t)to_count_saturated(v, 1.0f / HYCOL_HOST_V_LSB),
+                         (uint16_t)to_count_saturated(tau, 1.0f / HYCOL_HOST_TAU_LSB),
+                         (uint16_t)(age > 0xFFFFu ? 0xFFFFu : age)};
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  memcpy(p, n, sizeof n); /* the frame's byte order is the core's */
+#else
+  for (uint32_t i = 0; i < 4u; ++i) put_u16(p + 2u * i, n[i]);
+#endif
 }
 
 void hycol_host_encode_state(const hycol_host_state* state, uint32_t id, hycol_can_frame* out) {

@@ -125,6 +125,7 @@ typedef struct {
   uint8_t width[6];  /* its bytes; 0: not sent */
   float per_unit[6]; /* integer registers: counts per unit */
   int32_t max[6];    /* integer registers: the largest count; 0: float */
+  float bound[6];    /* integer registers: max + 1/2, the scaled values that round inside ±max */
 } hycol_moteus_position_layout;
 
 int32_t hycol_moteus_prepare_position(const hycol_moteus_address* addr, const hycol_moteus_position_format* format,
