@@ -173,6 +173,41 @@ TEST(CanMit, ArgumentsChecked) {
   EXPECT_TRUE(untouched(f));
 }
 
+// The gateway checks its ranges once (hycol_gw_config_check) with the codec's
+// own test and then uses the calls that skip it per frame: the test must
+// refuse what the checked calls refuse, and the two kinds of call agree.
+TEST(CanMit, RangesValidIsTheCodecsCheck) {
+  EXPECT_TRUE(hycol_mit_ranges_valid(&ak()));
+  EXPECT_TRUE(hycol_mit_ranges_valid(&hycol_mit_ranges_mini_cheetah));
+  EXPECT_FALSE(hycol_mit_ranges_valid(nullptr));
+  const float ends[] = {kNan, kInf, -kInf, 2e30f, -2e30f};
+  for (int field = 0; field < 8; ++field) {
+    for (float bad : ends) {
+      hycol_mit_ranges r = ak();
+      float* f[8] = {&r.p_min, &r.p_max, &r.v_min, &r.v_max, &r.kp_max, &r.kd_max, &r.t_min, &r.t_max};
+      *f[field] = bad;
+      const hycol_mit_command c{};
+      hycol_can_frame out = sentinel_frame();
+      EXPECT_FALSE(hycol_mit_ranges_valid(&r)) << field << " " << bad;
+      EXPECT_EQ(hycol_mit_encode_command(&r, 1, &c, &out), HYCOL_CAN_ERR_ARGUMENT) << field;
+    }
+  }
+  std::uint32_t seed = 99u;
+  for (int k = 0; k < 500; ++k) {
+    seed = seed * 1664525u + 1013904223u;
+    const float x = static_cast<float>(seed >> 8) / 16777216.0f * 40.0f - 20.0f;
+    const hycol_mit_command c{x, -x, std::abs(x) * 20.0f, std::abs(x) * 0.2f, 0.7f * x};
+    hycol_can_frame a = sentinel_frame(), b = sentinel_frame();
+    ASSERT_EQ(hycol_mit_encode_command(&ak(), 3, &c, &a), hycol_mit_encode_command_prevalidated(&ak(), 3, &c, &b));
+    ASSERT_TRUE(same_frame(a, b)) << k;
+    hycol_mit_reply ra{}, rb{};
+    a.data[0] = 3;
+    a.len = static_cast<std::uint8_t>(ak().reply);
+    ASSERT_EQ(hycol_mit_decode_reply(&ak(), 3, &a, &ra), hycol_mit_decode_reply_prevalidated(&ak(), 3, &a, &rb));
+    ASSERT_EQ(std::memcmp(&ra, &rb, sizeof ra), 0) << k;
+  }
+}
+
 TEST(CanMit, Reply6And8) {
   // Codes of the mid-scale command above: p 0x8A3C, v 0x7AD, t 0x954.
   hycol_mit_ranges r6 = ak();

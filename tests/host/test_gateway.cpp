@@ -484,6 +484,13 @@ TEST(Gateway, MalformedHostFramesAreFaultsAndNothingNonFiniteOrBeyondLimitsIsSen
   EXPECT_GT(w.gw.frames_received, 600u);
 }
 
+// The gateway takes host positions without a range check of its own: every
+// int16 count of the host link is inside the model's input range.
+TEST(Gateway, EveryHostPositionIsInsideTheModelsRange) {
+  EXPECT_LT(32767.0f * HYCOL_HOST_Q_LSB, HYCOL_MAX_ABS_Q);
+  EXPECT_LT(32767.0f * HYCOL_HOST_V_LSB, HYCOL_MAX_ABS_V);
+}
+
 TEST(Gateway, ExtrapolatesTheStateByItsVelocity) {
   World w;
   arm(w);

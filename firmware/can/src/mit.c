@@ -31,6 +31,8 @@ static int ranges_ok(const hycol_mit_ranges* r) {
          (r->reply == HYCOL_MIT_REPLY_6 || r->reply == HYCOL_MIT_REPLY_8);
 }
 
+bool hycol_mit_ranges_valid(const hycol_mit_ranges* r) { return ranges_ok(r) != 0; }
+
 /* The reference float_to_uint, operation for operation, after the clamp of
  * its pack_cmd. The final clamp only guards the cast against rounding. */
 static uint32_t to_code(float x, float lo, float hi, uint32_t max_code) {
@@ -47,7 +49,13 @@ static float from_code(uint32_t code, float lo, float hi, uint32_t max_code) {
 
 int32_t hycol_mit_encode_command(const hycol_mit_ranges* ranges, uint8_t motor_id,
                                  const hycol_mit_command* command, hycol_can_frame* out) {
-  if (!ranges_ok(ranges) || command == 0 || out == 0 || motor_id == 0u) return HYCOL_CAN_ERR_ARGUMENT;
+  if (!ranges_ok(ranges)) return HYCOL_CAN_ERR_ARGUMENT;
+  return hycol_mit_encode_command_prevalidated(ranges, motor_id, command, out);
+}
+
+int32_t hycol_mit_encode_command_prevalidated(const hycol_mit_ranges* ranges, uint8_t motor_id,
+                                              const hycol_mit_command* command, hycol_can_frame* out) {
+  if (ranges == 0 || command == 0 || out == 0 || motor_id == 0u) return HYCOL_CAN_ERR_ARGUMENT;
   if (!is_finite(command->position) || !is_finite(command->velocity) || !is_finite(command->kp) ||
       !is_finite(command->kd) || !is_finite(command->torque))
     return HYCOL_CAN_ERR_NOT_FINITE;
@@ -76,7 +84,13 @@ int32_t hycol_mit_encode_command(const hycol_mit_ranges* ranges, uint8_t motor_i
 
 int32_t hycol_mit_decode_reply(const hycol_mit_ranges* ranges, uint8_t motor_id,
                                const hycol_can_frame* frame, hycol_mit_reply* out) {
-  if (!ranges_ok(ranges) || frame == 0 || out == 0 || motor_id == 0u) return HYCOL_CAN_ERR_ARGUMENT;
+  if (!ranges_ok(ranges)) return HYCOL_CAN_ERR_ARGUMENT;
+  return hycol_mit_decode_reply_prevalidated(ranges, motor_id, frame, out);
+}
+
+int32_t hycol_mit_decode_reply_prevalidated(const hycol_mit_ranges* ranges, uint8_t motor_id,
+                                            const hycol_can_frame* frame, hycol_mit_reply* out) {
+  if (ranges == 0 || frame == 0 || out == 0 || motor_id == 0u) return HYCOL_CAN_ERR_ARGUMENT;
   if (frame->len != (uint8_t)ranges->reply) return HYCOL_CAN_ERR_LENGTH;
   const uint8_t* d = frame->data;
   if (d[0] != motor_id) return HYCOL_CAN_ERR_MOTOR_ID;

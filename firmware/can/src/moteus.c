@@ -1,6 +1,5 @@
 #include "hycol/can/moteus.h"
 
-#include <float.h>
 #include <string.h>
 
 enum { kWrite = 0x00, kRead = 0x10, kReply = 0x20, kWriteError = 0x30, kReadError = 0x31, kNop = 0x50 };
@@ -24,9 +23,6 @@ static const float kCountsPerUnit[8][3] = {
 static const int32_t kIntMax[3] = {127, 32767, 2147483647};
 static const uint32_t kWidth[4] = {1u, 2u, 4u, 4u};
 
-/* NaN fails both comparisons. */
-static int is_finite(float x) { return x >= -FLT_MAX && x <= FLT_MAX; }
-
 static uint32_t float_bits(float x) {
   union {
     float f;
@@ -34,6 +30,12 @@ static uint32_t float_bits(float x) {
   } v;
   v.f = x;
   return v.u;
+}
+
+/* On the exponent bits (all ones: infinity or NaN): cheaper than two float
+ * comparisons on a Cortex-M4F. */
+static int is_finite(float x) {
+  return (float_bits(x) & 0x7F800000u) != 0x7F800000u;
 }
 
 static float bits_float(uint32_t u) {

@@ -94,7 +94,7 @@ static void receive_motor(hycol_gateway* gw, uint8_t bus, const hycol_can_frame*
   const hycol_gw_motor* mo = &c->motors[m];
   if (mo->protocol == HYCOL_GW_MIT && !fd) {
     hycol_mit_reply r;
-    if (hycol_mit_decode_reply(&mo->mit, mo->id, f, &r) != HYCOL_CAN_OK) {
+    if (hycol_mit_decode_reply_prevalidated(&mo->mit, mo->id, f, &r) != HYCOL_CAN_OK) {
       fault(gw, HYCOL_GW_FAULT_REPLY_INVALID);
       return;
     }
@@ -301,7 +301,7 @@ static const hycol_can_frame* encode_mit(hycol_gateway* gw, uint32_t m, const jo
     mc.kp = jc->kp / (g * g);
     mc.kd = jc->kd / (g * g);
     mc.torque = d * jc->tau / g;
-    r = hycol_mit_encode_command(&mo->mit, mo->id, &mc, f);
+    r = hycol_mit_encode_command_prevalidated(&mo->mit, mo->id, &mc, f);
   }
   return r == HYCOL_CAN_OK ? f : NULL;
 }

@@ -22,11 +22,9 @@ static bool motor_ok(const hycol_gw_config* c, const hycol_gw_motor* mo, uint32_
   if (mo->protocol == HYCOL_GW_MOTEUS)
     return mo->id <= 0x7Fu && c->buses[mo->bus].fd == 1u && is_finite(mo->moteus_kp) && mo->moteus_kp > 0.0f &&
            is_finite(mo->moteus_kd) && mo->moteus_kd > 0.0f;
-  return mo->id != 0u && is_finite(mo->mit.p_min) && is_finite(mo->mit.p_max) && mo->mit.p_max > mo->mit.p_min &&
-         is_finite(mo->mit.v_min) && is_finite(mo->mit.v_max) && mo->mit.v_max > mo->mit.v_min &&
-         is_finite(mo->mit.t_min) && is_finite(mo->mit.t_max) && mo->mit.t_max > mo->mit.t_min &&
-         is_finite(mo->mit.kp_max) && mo->mit.kp_max > 0.0f && is_finite(mo->mit.kd_max) && mo->mit.kd_max > 0.0f &&
-         (mo->mit.reply == HYCOL_MIT_REPLY_6 || mo->mit.reply == HYCOL_MIT_REPLY_8);
+  /* The codec's own check: the gateway then skips it on every frame
+   * (hycol_mit_*_prevalidated). */
+  return mo->id != 0u && hycol_mit_ranges_valid(&mo->mit);
 }
 
 int32_t hycol_gw_config_check(const hycol_gw_config* c, uint32_t joint_count) {

@@ -30,6 +30,7 @@
 #ifndef HYCOL_CAN_MIT_H
 #define HYCOL_CAN_MIT_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "hycol/can/frame.h"
@@ -104,6 +105,19 @@ int32_t hycol_mit_encode_command(const hycol_mit_ranges* ranges, uint8_t motor_i
  * the host's id 0, CubeMars documents "0x00 + driver id"). */
 int32_t hycol_mit_decode_reply(const hycol_mit_ranges* ranges, uint8_t motor_id,
                                const hycol_can_frame* frame, hycol_mit_reply* out);
+
+/* Ranges the codec accepts: every end within ±1e30 (finite, and so is each
+ * span), min < max, kp_max and kd_max > 0, a known reply format. */
+bool hycol_mit_ranges_valid(const hycol_mit_ranges* ranges);
+
+/* The same two calls without the range check on every frame, for a caller
+ * that checked its ranges once with hycol_mit_ranges_valid and keeps them
+ * constant (the gateway: hycol_gw_config_check at init, the configuration's
+ * CRC-32 at BOOT). Ranges that fail the check give undefined results. */
+int32_t hycol_mit_encode_command_prevalidated(const hycol_mit_ranges* ranges, uint8_t motor_id,
+                                              const hycol_mit_command* command, hycol_can_frame* out);
+int32_t hycol_mit_decode_reply_prevalidated(const hycol_mit_ranges* ranges, uint8_t motor_id,
+                                            const hycol_can_frame* frame, hycol_mit_reply* out);
 
 int32_t hycol_mit_encode_special(uint8_t motor_id, hycol_mit_special which, hycol_can_frame* out);
 
