@@ -704,8 +704,8 @@ std::uint32_t reference_bits(const hycol_moteus_position_format& f, int i, float
 }
 
 // The gateway's path: a layout prepared once and refilled per command gives
-// the bytes and errors of hycol_moteus_encode_position, and a refused
-// command leaves the last good frame in place.
+// the bytes and errors of hycol_moteus_encode_position, after any refused
+// command (the values of every register are rewritten each time).
 TEST(CanMoteus, PreparedCommandIsTheEncodedOne) {
   const hycol_moteus_position_format formats[] = {
       format16(),
@@ -727,7 +727,6 @@ TEST(CanMoteus, PreparedCommandIsTheEncodedOne) {
     for (bool query : {false, true}) {
       hycol_moteus_position_layout layout;
       ASSERT_EQ(hycol_moteus_prepare_position(&kHostToServo1, &fmt, query, &layout), HYCOL_CAN_OK);
-      hycol_can_frame last_good = layout.frame;
       for (int k = 0; k < 400; ++k) {
         float v[6];
         for (float& x : v) {
@@ -751,10 +750,8 @@ TEST(CanMoteus, PreparedCommandIsTheEncodedOne) {
         }
         if (expected == HYCOL_CAN_OK) {
           ASSERT_TRUE(same_frame(layout.frame, encoded)) << k;
-          last_good = layout.frame;
           ++compared;
         } else {
-          ASSERT_TRUE(same_frame(layout.frame, last_good)) << k;
           ++refused;
         }
       }

@@ -154,6 +154,7 @@ foreach(name IN LISTS hycol_golden_models)
       add_custom_target(profile-gateway-${name}
         COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/profile.py" --qemu "${HYCOL_QEMU_SYSTEM_ARM}"
           --machine ${HYCOL_QEMU_MACHINE} --elf $<TARGET_FILE:hycol-gateway-profile-${name}> --phases armed,busy
+          --skip-call hycol_evaluate_f32@hycol_gw_tick
           --evaluations 400,50
         DEPENDS hycol-gateway-profile-${name} USES_TERMINAL)
     endif()

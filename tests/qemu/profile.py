@@ -71,6 +71,10 @@ def main():
                     help="evaluations (or ticks) per phase: one number for every phase, or one per phase, comma-separated")
     ap.add_argument("--top", type=int, default=25)
     ap.add_argument("--keep-log", help="keep the QEMU trace in this file")
+    ap.add_argument("--skip-call", metavar="CALLEE@CALLER",
+                    help="leave out every call of CALLEE made from CALLER (its callees too): from CALLEE's entry "
+                         "to the next block of CALLER (the gateway's profile without its model: "
+                         "hycol_evaluate_f32@hycol_gw_tick)")
     ap.add_argument("--addr2line", default="arm-none-eabi-addr2line")
     args = ap.parse_args()
     phases = args.phases.split(",")
@@ -95,6 +99,8 @@ def main():
         marks = 0
         current = None
         paused = False  # between profile_pause() and profile_resume(): not counted
+        skip_callee, skip_caller = args.skip_call.split("@", 1) if args.skip_call else (None, None)
+        skipping = False
         with open(log, errors="replace") as f:
             block = None
             for line in f:
@@ -125,6 +131,13 @@ def main():
                     index = marks - 1
                     current = index // 2 if index % 2 == 0 and index // 2 < len(phases) else None
                     continue
+                if skip_callee is not None:
+                    if not skipping and func == skip_callee:
+                        skipping = True
+                    elif skipping and func == skip_caller:
+                        skipping = False
+                    if skipping:
+                        continue
                 if current is not None and not paused:
                     per_phase[current][blocks.get(pc, ())] += 1
         if marks < 2 * len(phases):

@@ -1,5 +1,6 @@
 #include "hycol/can/moteus.h"
 
+#include <math.h>
 #include <string.h>
 
 enum { kWrite = 0x00, kRead = 0x10, kReply = 0x20, kWriteError = 0x30, kReadError = 0x31, kNop = 0x50 };
@@ -253,55 +254,40 @@ int32_t hycol_moteus_fill_position(hycol_moteus_position_layout* layout,
       return HYCOL_CAN_ERR_RANGE;
   }
   if (value[5] < 0.0f && layout->width[5] != 0u && is_finite(value[5])) return HYCOL_CAN_ERR_RANGE;
-  /* Every value converted before any is written: on error the frame keeps
-   * its last good command. This runs for every command a gateway sends: the
-   * scale and bound of each value come with the layout, and the common case
-   * (an integer register, the value inside its range) costs one product and
-   * two comparisons before the rounding. */
-  uint32_t bits[POSITION_VALUES];
+  /* This runs for every command a gateway sends: the scale and bound of
+   * each value come with the layout, and the common case (an integer
+   * register, the value inside its range) costs one product, one comparison
+   * and the rounding. Values are written as they are converted: on error the
+   * frame is not to be sent (the next fill rewrites every value). */
   for (uint32_t i = 0; i < POSITION_VALUES; ++i) {
-    bits[i] = 0u;
-    if (layout->width[i] == 0u) continue;
+    const uint32_t width = layout->width[i];
+    if (width == 0u) continue;
+    /* A layout not made by prepare could point anywhere: stay in the frame. */
+    if (layout->offset[i] > HYCOL_CAN_MAX_LEN - 4u) return HYCOL_CAN_ERR_ARGUMENT;
     const float x = value[i];
     const int32_t max = layout->max[i];
     const float scaled = x * layout->per_unit[i];
-    if (max != 0 && scaled > -layout->bound[i] && scaled < layout->bound[i]) {
+    uint32_t v;
+    if (max != 0 && fabsf(scaled) < layout->bound[i]) {
       /* |scaled| < max + 1/2: rounds inside ±max, and fits the cast. */
       int32_t count = (int32_t)scaled; /* toward zero; the fraction is exact in float */
       const float frac = scaled - (float)count;
-      if (frac >= 0.5f) {
-        ++count;
-      } else if (frac <= -0.5f) {
-        --count;
-      }
-      bits[i] = (uint32_t)count;
+      if (fabsf(frac) >= 0.5f) count += frac > 0.0f ? 1 : -1; /* half away from zero */
+      v = (uint32_t)count;
     } else if (!is_finite(x)) {
       if (x == x || i != 0u) return HYCOL_CAN_ERR_NOT_FINITE; /* NaN means "hold" only for the position */
-      bits[i] = max != 0 ? (uint32_t)(-max - 1) : float_bits(x);
+      v = max != 0 ? (uint32_t)(-max - 1) : float_bits(x);
     } else if (max == 0) {
-      bits[i] = float_bits(x);
+      v = float_bits(x);
     } else {
       return HYCOL_CAN_ERR_RANGE;
     }
-  }
-  for (uint32_t i = 0; i < POSITION_VALUES; ++i) {
-    /* A layout not made by prepare could point anywhere: stay in the frame. */
-    const uint32_t at = layout->offset[i] <= HYCOL_CAN_MAX_LEN - 4u ? layout->offset[i] : 0u;
-    uint8_t* p = layout->frame.data + at;
-    const uint32_t v = bits[i];
-    switch (at != 0u ? layout->width[i] : 0u) {
-      case 4u:
-        p[3] = (uint8_t)(v >> 24);
-        p[2] = (uint8_t)((v >> 16) & 0xFFu);
-        /* fall through */
-      case 2u:
-        p[1] = (uint8_t)((v >> 8) & 0xFFu);
-        /* fall through */
-      case 1u:
-        p[0] = (uint8_t)(v & 0xFFu);
-        break;
-      default:
-        break;
+    uint8_t* p = layout->frame.data + layout->offset[i];
+    p[0] = (uint8_t)(v & 0xFFu);
+    if (width >= 2u) p[1] = (uint8_t)((v >> 8) & 0xFFu);
+    if (width == 4u) {
+      p[2] = (uint8_t)((v >> 16) & 0xFFu);
+      p[3] = (uint8_t)(v >> 24);
     }
   }
   return HYCOL_CAN_OK;

@@ -1,5 +1,6 @@
 #include "hycol/loop/gateway.h"
 
+#include <math.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -61,9 +62,9 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
 
 /* ------------------------------------------------------------- receiving */
 
+/* |q|, |v| within the model's input range (NaN fails), τ finite. */
 static bool joint_in_range(float q, float v, float tau) {
-  return is_finite(q) && is_finite(v) && is_finite(tau) && q <= HYCOL_MAX_ABS_Q && q >= -HYCOL_MAX_ABS_Q &&
-         v <= HYCOL_MAX_ABS_V && v >= -HYCOL_MAX_ABS_V;
+  return fabsf(q) <= HYCOL_MAX_ABS_Q && fabsf(v) <= HYCOL_MAX_ABS_V && is_finite(tau);
 }
 
 /* A driver's state, motor side, into the joint's. */

@@ -1,5 +1,6 @@
 #include "hycol/loop/host_link.h"
 
+#include <math.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -41,7 +42,7 @@ static int32_t to_count(float x, float lsb, int16_t* out) {
  * state frame. */
 static int16_t to_count_saturated(float x, float per_unit) {
   const float c = x * per_unit;
-  if (c > -32767.0f && c < 32767.0f) return (int16_t)(c < 0.0f ? c - 0.5f : c + 0.5f); /* the common case first */
+  if (fabsf(c) < 32767.0f) return (int16_t)(c < 0.0f ? c - 0.5f : c + 0.5f); /* the common case first */
   if (x != x) return (int16_t)HYCOL_HOST_NO_VALUE;
   return c > 0.0f ? 32767 : -32767;
 }
@@ -51,7 +52,7 @@ static int16_t to_count_saturated(float x, float per_unit) {
  * every tick), byte by byte elsewhere. */
 static void get_counts(const uint8_t* p, uint32_t n, int16_t* out) {
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  memcpy(out, p, 2u * n);
+  for (uint32_t i = 0; i < n; ++i) memcpy(&out[i], p + 2u * i, 2u); /* one halfword load each */
 #else
   for (uint32_t i = 0; i < n; ++i) out[i] = get_i16(p + 2u * i);
 #endif

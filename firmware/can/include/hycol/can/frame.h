@@ -27,6 +27,7 @@ typedef struct {
   uint32_t id;    /* 11 bits, or 29 with HYCOL_CAN_EXTENDED */
   uint8_t len;    /* payload bytes, 0..8 (classic) or an FD length up to 64 */
   uint8_t flags;  /* HYCOL_CAN_EXTENDED | HYCOL_CAN_FD | HYCOL_CAN_BRS */
+  uint8_t reserved[2]; /* 0; puts data on a 4-byte boundary, so frames are copied a word at a time */
   uint8_t data[HYCOL_CAN_MAX_LEN];
 } hycol_can_frame;
 

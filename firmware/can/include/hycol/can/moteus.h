@@ -115,9 +115,9 @@ int32_t hycol_moteus_encode_position(const hycol_moteus_address* addr,
  * at the same resolutions every time (the gateway, every motor period): the
  * layout (subframe headers, the query, NOP padding, id and flags) is encoded
  * once, then each command only writes its values where they go. Same bytes
- * and same errors as hycol_moteus_encode_position. fill converts every value
- * before it writes any: on error the frame still holds the last good
- * command. */
+ * and same errors as hycol_moteus_encode_position. On error the frame is
+ * not to be sent (fill writes each value as it goes; the next successful
+ * fill rewrites them all). */
 typedef struct {
   hycol_can_frame frame;
   uint8_t offset[6]; /* first byte of each value (position, velocity, feed-forward, kp, kd, watchdog); 0: not sent */
