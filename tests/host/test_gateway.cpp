@@ -484,6 +484,129 @@ TEST(Gateway, MalformedHostFramesAreFaultsAndNothingNonFiniteOrBeyondLimitsIsSen
   EXPECT_GT(w.gw.frames_received, 600u);
 }
 
+// ---- host link codec (firmware/loop/src/host_link.c) ----------------------
+
+hycol_can_frame host_command_frame(uint8_t first, uint8_t count, float base) {
+  hycol_host_command c{};
+  c.first = first;
+  c.count = count;
+  c.sequence = 7;
+  c.flags = HYCOL_HOST_ARM;
+  for (int k = 0; k < count; ++k)
+    c.joint[k] = {base + 0.1f * k, -2.0f * base + k, 10.0f + k, 0.1f * k, 0.5f - 0.05f * k};
+  hycol_can_frame f{};
+  EXPECT_EQ(hycol_host_encode_command(&c, 0x10, &f), HYCOL_CAN_OK);
+  return f;
+}
+
+TEST(HostLink, DecodeIntoWritesOnlyItsJointsAndAgreesWithDecode) {
+  const hycol_can_frame f = host_command_frame(6, 5, 1.25f);
+  hycol_host_command c;
+  ASSERT_EQ(hycol_host_decode_command(&f, 12, &c), HYCOL_CAN_OK);
+  hycol_host_joint_command joints[12];
+  std::memset(joints, 0x5A, sizeof joints);
+  const hycol_host_joint_command before = joints[0];
+  hycol_host_command_header h;
+  ASSERT_EQ(hycol_host_decode_command_into(&f, 12, &h, joints), HYCOL_CAN_OK);
+  EXPECT_EQ(h.first, 6);
+  EXPECT_EQ(h.count, 5);
+  EXPECT_EQ(h.sequence, 7);
+  EXPECT_EQ(h.flags, HYCOL_HOST_ARM);
+  for (int j = 0; j < 12; ++j) {
+    if (j >= 6 && j < 11) {
+      EXPECT_EQ(std::memcmp(&joints[j], &c.joint[j - 6], sizeof joints[j]), 0) << j;
+      EXPECT_NEAR(joints[j].q, 1.25f + 0.1f * (j - 6), HYCOL_HOST_Q_LSB) << j;
+      EXPECT_NEAR(joints[j].kp, 10.0f + (j - 6), HYCOL_HOST_KP_LSB) << j;
+    } else {
+      EXPECT_EQ(std::memcmp(&joints[j], &before, sizeof before), 0) << j;
+    }
+  }
+  EXPECT_EQ(c.joint[5].q, 0.0f);  // past count: zero
+}
+
+TEST(HostLink, MalformedCommandsAreRefusedAndWriteNothing) {
+  std::vector<std::pair<hycol_can_frame, int32_t>> cases;
+  const hycol_can_frame good = host_command_frame(0, 6, 0.5f);
+  for (int k = 0; k < 6; ++k) {
+    for (int v = 0; v < 5; ++v) {
+      hycol_can_frame f = good;
+      f.data[4 + 10 * k + 2 * v] = 0x00;  // 0x8000, "no value"
+      f.data[5 + 10 * k + 2 * v] = 0x80;
+      cases.push_back({f, HYCOL_CAN_ERR_RANGE});
+    }
+    for (int gain = 2; gain <= 3; ++gain) {
+      hycol_can_frame f = good;
+      f.data[5 + 10 * k + 2 * gain] = 0xFF;  // a negative kp or kd
+      cases.push_back({f, HYCOL_CAN_ERR_RANGE});
+    }
+  }
+  hycol_can_frame f = good;
+  f.data[3] = 0;
+  cases.push_back({f, HYCOL_CAN_ERR_RANGE});
+  f = good;
+  f.data[3] = 7;
+  cases.push_back({f, HYCOL_CAN_ERR_RANGE});
+  f = good;
+  f.data[0] = 7;  // 7 + 6 > 12
+  cases.push_back({f, HYCOL_CAN_ERR_RANGE});
+  f = good;
+  f.len = 48;
+  cases.push_back({f, HYCOL_CAN_ERR_LENGTH});
+  f = good;
+  f.flags = 0;
+  cases.push_back({f, HYCOL_CAN_ERR_LENGTH});
+  for (const auto& [frame, rc] : cases) {
+    hycol_host_command c;
+    std::memset(&c, 0x5A, sizeof c);
+    const hycol_host_command c0 = c;
+    EXPECT_EQ(hycol_host_decode_command(&frame, 12, &c), rc);
+    EXPECT_EQ(std::memcmp(&c, &c0, sizeof c), 0);
+    hycol_host_joint_command joints[12];
+    std::memset(joints, 0x5A, sizeof joints);
+    hycol_host_command_header h;
+    std::memset(&h, 0x5A, sizeof h);
+    EXPECT_EQ(hycol_host_decode_command_into(&frame, 12, &h, joints), rc);
+    for (const auto& j : joints) EXPECT_EQ(std::memcmp(&j, &c0.joint[0], sizeof j), 0);
+  }
+}
+
+TEST(HostLink, StateFrameInPlaceIsTheEncodedOne) {
+  hycol_host_state s{};
+  s.first = 6;
+  s.count = 5;
+  s.state = HYCOL_GW_ARMED;
+  s.sequence = 9;
+  s.faults = 0x12345678u;
+  const float nan = std::nanf("");
+  const float q[5] = {0.1234f, -6.6f, nan, 6.5f, -0.00011f};
+  for (int k = 0; k < 5; ++k) s.joint[k] = {q[k], 70.0f * (k - 2), -0.001f * k, 123456u * k};
+  s.joint[4].age_us = 7000000u;
+  hycol_can_frame a;
+  std::memset(&a, 0xEE, sizeof a);
+  hycol_host_encode_state(&s, 0x20, &a);
+  hycol_can_frame b;
+  std::memset(&b, 0x11, sizeof b);
+  hycol_host_state_header(&b, 0x20, 6, 5, HYCOL_GW_ARMED, 9, 0x12345678u);
+  for (int k = 0; k < 5; ++k) hycol_host_state_joint(&b, k, s.joint[k].q, s.joint[k].v, s.joint[k].tau, s.joint[k].age_us);
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.len, 64);
+  EXPECT_EQ(a.len, b.len);
+  EXPECT_EQ(a.flags, b.flags);
+  EXPECT_EQ(std::memcmp(a.data, b.data, 64), 0);
+  for (int i = 48; i < 64; ++i) EXPECT_EQ(a.data[i], 0) << i;  // after the last joint: cleared
+  hycol_host_state d;
+  ASSERT_EQ(hycol_host_decode_state(&a, &d), HYCOL_CAN_OK);
+  EXPECT_NEAR(d.joint[0].q, 0.1234f, HYCOL_HOST_Q_LSB / 2);
+  EXPECT_NEAR(d.joint[1].q, -32767 * HYCOL_HOST_Q_LSB, 1e-6f);  // saturated, not the NaN count
+  EXPECT_TRUE(std::isnan(d.joint[2].q));
+  EXPECT_NEAR(d.joint[4].q, -0.0002f, 1e-7f);  // -0.55 counts rounds away from zero
+  EXPECT_NEAR(d.joint[0].v, -32767 * HYCOL_HOST_V_LSB, 1e-4f);  // -140 rad/s saturates
+  EXPECT_NEAR(d.joint[3].v, 32767 * HYCOL_HOST_V_LSB, 1e-4f);  // +70 too
+  EXPECT_EQ(d.joint[2].v, 0.0f);
+  EXPECT_EQ(d.joint[1].age_us, 123450u);   // 10 µs units
+  EXPECT_EQ(d.joint[4].age_us, 655350u);   // saturated
+}
+
 // The gateway takes host positions without a range check of its own: every
 // int16 count of the host link is inside the model's input range.
 TEST(Gateway, EveryHostPositionIsInsideTheModelsRange) {

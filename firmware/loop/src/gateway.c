@@ -119,31 +119,30 @@ static void receive_motor(hycol_gateway* gw, uint8_t bus, const hycol_can_frame*
 
 static void receive_host(hycol_gateway* gw, const hycol_can_frame* f, uint64_t now) {
   if (f->id != gw->config->host_command_id) return;
-  hycol_host_command c;
-  if (hycol_host_decode_command(f, gw->config->motor_count, &c) != HYCOL_CAN_OK) {
+  hycol_host_command_header h;
+  /* No range check beyond the decoder's: a host frame's int16 positions
+   * (±6.55 rad) are all inside the model's ±HYCOL_MAX_ABS_Q (test_gateway). */
+  if (hycol_host_decode_command_into(f, gw->config->motor_count, &h, gw->command) != HYCOL_CAN_OK) {
     fault(gw, HYCOL_GW_FAULT_HOST_INVALID);
     return;
   }
-  /* No range check beyond the decoder's: a host frame's int16 positions
-   * (±6.55 rad) are all inside the model's ±HYCOL_MAX_ABS_Q (test_gateway). */
-  memcpy(&gw->command[c.first], c.joint, (uint32_t)c.count * sizeof c.joint[0]);
-  for (uint32_t k = 0; k < c.count; ++k) {
-    gw->command_time_us[c.first + k] = now;
-    gw->command_seen[c.first + k] = true;
+  for (uint32_t k = 0; k < h.count; ++k) {
+    gw->command_time_us[h.first + k] = now;
+    gw->command_seen[h.first + k] = true;
   }
-  /* The host stream is as old as its oldest joint command: worked out here,
-   * once per host frame, rather than every tick. */
+  /* The host stream is as old as its oldest joint command: worked out
+   * here, once per host frame, rather than every tick. */
   const uint32_t joints = gw->config->motor_count;
-  bool all = true;
   uint64_t oldest = now;
-  for (uint32_t j = 0; j < joints; ++j) {
-    all = all && gw->command_seen[j];
-    if (gw->command_time_us[j] < oldest) oldest = gw->command_time_us[j];
-  }
-  gw->commands_seen = all;
+  for (uint32_t j = 0; j < joints; ++j) oldest = gw->command_time_us[j] < oldest ? gw->command_time_us[j] : oldest;
   gw->command_oldest_us = oldest;
-  gw->command_sequence = c.sequence;
-  gw->pending_flags |= c.flags;
+  if (!gw->commands_seen) { /* until every joint has been commanded once */
+    bool all = true;
+    for (uint32_t j = 0; j < joints; ++j) all = all && gw->command_seen[j];
+    gw->commands_seen = all;
+  }
+  gw->command_sequence = h.sequence;
+  gw->pending_flags |= h.flags;
 }
 
 static void receive_all(hycol_gateway* gw, const hycol_board* b, uint64_t now) {

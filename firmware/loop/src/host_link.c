@@ -58,40 +58,70 @@ static void get_counts(const uint8_t* p, uint32_t n, int16_t* out) {
 #endif
 }
 
-int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_count, hycol_host_command* out) {
-  if (frame == NULL || out == NULL) return HYCOL_CAN_ERR_ARGUMENT;
+/* Checks the frame and every count before anything is written: 0x8000
+ * ("no value") anywhere, a negative gain (0x8000 included). */
+static int32_t check_command(const hycol_can_frame* frame, uint8_t joint_count, int16_t* n) {
   if (frame->len != HYCOL_CAN_MAX_LEN || (frame->flags & HYCOL_CAN_FD) == 0u) return HYCOL_CAN_ERR_LENGTH;
   const uint8_t* d = frame->data;
   const uint8_t first = d[0], count = d[3];
   if (count == 0u || count > HYCOL_HOST_JOINTS_PER_FRAME || (uint32_t)first + count > joint_count)
     return HYCOL_CAN_ERR_RANGE;
-  /* Every count checked before anything is written: on error *out is
-   * untouched. */
-  int16_t n[HYCOL_HOST_JOINTS_PER_FRAME * 5u];
   const uint32_t values = 5u * count;
   get_counts(d + COMMAND_HEADER, values, n);
   for (uint32_t i = 0; i < values; i += 5u) {
     if (n[i] == HYCOL_HOST_NO_VALUE || n[i + 1u] == HYCOL_HOST_NO_VALUE || n[i + 2u] < 0 || n[i + 3u] < 0 ||
         n[i + 4u] == HYCOL_HOST_NO_VALUE)
-      return HYCOL_CAN_ERR_RANGE; /* 0x8000 "no value", or a negative gain (0x8000 included) */
+      return HYCOL_CAN_ERR_RANGE;
   }
-  out->first = first;
-  out->count = count;
-  out->sequence = d[1];
-  out->flags = d[2];
-  for (uint32_t k = 0; k < HYCOL_HOST_JOINTS_PER_FRAME; ++k) {
-    hycol_host_joint_command* j = &out->joint[k];
-    if (k >= count) {
-      j->q = j->v = j->kp = j->kd = j->tau = 0.0f;
-      continue;
-    }
+  return HYCOL_CAN_OK;
+}
+
+static void put_joints(const int16_t* n, uint32_t count, hycol_host_joint_command* out) {
+  for (uint32_t k = 0; k < count; ++k) {
     const int16_t* c = n + 5u * k;
+    hycol_host_joint_command* j = &out[k];
     j->q = (float)c[0] * HYCOL_HOST_Q_LSB;
     j->v = (float)c[1] * HYCOL_HOST_V_LSB;
     j->kp = (float)c[2] * HYCOL_HOST_KP_LSB;
     j->kd = (float)c[3] * HYCOL_HOST_KD_LSB;
     j->tau = (float)c[4] * HYCOL_HOST_TAU_LSB;
   }
+}
+
+static void put_header(const uint8_t* d, hycol_host_command_header* h) {
+  h->first = d[0];
+  h->count = d[3];
+  h->sequence = d[1];
+  h->flags = d[2];
+}
+
+int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_count, hycol_host_command* out) {
+  if (frame == NULL || out == NULL) return HYCOL_CAN_ERR_ARGUMENT;
+  int16_t n[HYCOL_HOST_JOINTS_PER_FRAME * 5u];
+  const int32_t rc = check_command(frame, joint_count, n);
+  if (rc != HYCOL_CAN_OK) return rc;
+  hycol_host_command_header h;
+  put_header(frame->data, &h);
+  out->first = h.first;
+  out->count = h.count;
+  out->sequence = h.sequence;
+  out->flags = h.flags;
+  put_joints(n, h.count, out->joint);
+  for (uint32_t k = h.count; k < HYCOL_HOST_JOINTS_PER_FRAME; ++k) {
+    hycol_host_joint_command* j = &out->joint[k];
+    j->q = j->v = j->kp = j->kd = j->tau = 0.0f;
+  }
+  return HYCOL_CAN_OK;
+}
+
+int32_t hycol_host_decode_command_into(const hycol_can_frame* frame, uint8_t joint_count,
+                                       hycol_host_command_header* header, hycol_host_joint_command* joints) {
+  if (frame == NULL || header == NULL || joints == NULL) return HYCOL_CAN_ERR_ARGUMENT;
+  int16_t n[HYCOL_HOST_JOINTS_PER_FRAME * 5u];
+  const int32_t rc = check_command(frame, joint_count, n);
+  if (rc != HYCOL_CAN_OK) return rc;
+  put_header(frame->data, header);
+  put_joints(n, header->count, joints + header->first);
   return HYCOL_CAN_OK;
 }
 

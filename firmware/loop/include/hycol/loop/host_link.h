@@ -63,6 +63,16 @@ typedef struct {
  * HYCOL_CAN_ERR_RANGE (count 0 or > 6, first + count > joint_count, a value
  * 0x8000, a negative gain). On error *out is untouched. */
 int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_count, hycol_host_command* out);
+typedef struct {
+  uint8_t first, count, sequence, flags;
+} hycol_host_command_header;
+
+/* The same check, with the joints written straight into the caller's
+ * per-joint array: joints[first .. first + count) of joint_count (the
+ * gateway's commands, no copy in between). On error nothing is written. */
+int32_t hycol_host_decode_command_into(const hycol_can_frame* frame, uint8_t joint_count,
+                                       hycol_host_command_header* header, hycol_host_joint_command* joints);
+
 /* For the controller side and the tests: values beyond the int16 range are
  * refused (HYCOL_CAN_ERR_RANGE), non-finite ones too (HYCOL_CAN_ERR_NOT_FINITE). */
 int32_t hycol_host_encode_command(const hycol_host_command* command, uint32_t id, hycol_can_frame* out);
