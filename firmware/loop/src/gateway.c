@@ -51,6 +51,18 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
     const hycol_gw_motor* mo = &c->motors[m];
     gw->bus_motor[mo->bus][gw->bus_motor_count[mo->bus]++] = (uint8_t)m;
     gw->motor_by_id[mo->bus][mo->id] = (uint8_t)m; /* ids are unique per bus (hycol_gw_config_check) */
+    /* The joint <-> motor conversions as one factor each (direction, gear
+     * ratio, and for moteus revolutions and the drive's gains), worked out
+     * once: no division per frame (VDIV is 14 cycles on a Cortex-M4F). */
+    hycol_gw_motor_factors* k = &gw->factors[m];
+    const float g = mo->gear_ratio, d = mo->direction;
+    const float turn = mo->protocol == HYCOL_GW_MOTEUS ? TWO_PI : 1.0f; /* rad per motor unit */
+    k->q_to_motor = d * g / turn;
+    k->q_from_motor = d * turn / g;
+    k->tau_to_motor = d / g;
+    k->tau_from_motor = d * g;
+    k->kp_to_motor = mo->protocol == HYCOL_GW_MOTEUS ? TWO_PI / (g * g * mo->moteus_kp) : 1.0f / (g * g);
+    k->kd_to_motor = mo->protocol == HYCOL_GW_MOTEUS ? TWO_PI / (g * g * mo->moteus_kd) : 1.0f / (g * g);
     if (mo->protocol != HYCOL_GW_MOTEUS) continue;
     const hycol_moteus_address addr = {c->moteus_source, mo->id, 0u};
     if (hycol_moteus_prepare_position(&addr, &kFormat, true, &gw->moteus_command[m]) != HYCOL_CAN_OK)
@@ -68,15 +80,18 @@ static bool joint_in_range(float q, float v, float tau) {
 }
 
 /* A driver's state, motor side, into the joint's. */
-static void store_state(hycol_gateway* gw, const hycol_gw_motor* mo, float q_m, float v_m, float t_m, uint64_t now) {
-  const float q = mo->direction * q_m / mo->gear_ratio + mo->zero_offset;
-  const float v = mo->direction * v_m / mo->gear_ratio;
-  const float tau = mo->direction * t_m * mo->gear_ratio;
+/* A driver's state, motor side (rad or rev by protocol: the motor's
+ * factors say), into the joint's. */
+static void store_state(hycol_gateway* gw, uint32_t m, float q_m, float v_m, float t_m, uint64_t now) {
+  const hycol_gw_motor_factors* k = &gw->factors[m];
+  const float q = q_m * k->q_from_motor + gw->config->motors[m].zero_offset;
+  const float v = v_m * k->q_from_motor;
+  const float tau = t_m * k->tau_from_motor;
   if (!joint_in_range(q, v, tau)) {
     fault(gw, HYCOL_GW_FAULT_REPLY_INVALID);
     return;
   }
-  hycol_gw_joint_state* s = &gw->joint[mo->joint];
+  hycol_gw_joint_state* s = &gw->joint[gw->config->motors[m].joint];
   s->q = q;
   s->v = v;
   s->tau = tau;
@@ -100,7 +115,7 @@ static void receive_motor(hycol_gateway* gw, uint8_t bus, const hycol_can_frame*
       return;
     }
     if (r.has_status && r.error != 0u) fault(gw, HYCOL_GW_FAULT_DRIVER);
-    store_state(gw, mo, r.position, r.velocity, r.torque, now);
+    store_state(gw, m, r.position, r.velocity, r.torque, now);
   } else if (mo->protocol == HYCOL_GW_MOTEUS && fd) {
     hycol_moteus_reply r;
     const uint32_t need = HYCOL_MOTEUS_HAS_POSITION | HYCOL_MOTEUS_HAS_VELOCITY | HYCOL_MOTEUS_HAS_TORQUE;
@@ -112,7 +127,7 @@ static void receive_motor(hycol_gateway* gw, uint8_t bus, const hycol_can_frame*
     if (((r.present & HYCOL_MOTEUS_HAS_FAULT) != 0u && r.fault != 0) ||
         ((r.present & HYCOL_MOTEUS_HAS_MODE) != 0u && r.mode == HYCOL_MOTEUS_MODE_FAULT))
       fault(gw, HYCOL_GW_FAULT_DRIVER);
-    store_state(gw, mo, r.position * TWO_PI, r.velocity * TWO_PI, r.torque, now);
+    store_state(gw, m, r.position, r.velocity, r.torque, now);
   }
   /* A frame of the other protocol's kind with that id: another device's. */
 }
@@ -292,15 +307,15 @@ static const hycol_can_frame* encode_mit(hycol_gateway* gw, uint32_t m, const jo
     gw->motor_mode[m] = true;
     r = hycol_mit_encode_special(mo->id, HYCOL_MIT_ENTER_MOTOR_MODE, f);
   } else {
-    const float g = mo->gear_ratio, d = mo->direction;
+    const hycol_gw_motor_factors* k = &gw->factors[m];
     hycol_mit_command mc;
     /* SAFE has kp = 0, so the position (the last measured) only keeps the
      * frame in range. */
-    mc.position = d * (jc->q - mo->zero_offset) * g;
-    mc.velocity = d * jc->v * g;
-    mc.kp = jc->kp / (g * g);
-    mc.kd = jc->kd / (g * g);
-    mc.torque = d * jc->tau / g;
+    mc.position = (jc->q - mo->zero_offset) * k->q_to_motor;
+    mc.velocity = jc->v * k->q_to_motor;
+    mc.kp = jc->kp * k->kp_to_motor;
+    mc.kd = jc->kd * k->kd_to_motor;
+    mc.torque = jc->tau * k->tau_to_motor;
     r = hycol_mit_encode_command_prevalidated(&mo->mit, mo->id, &mc, f);
   }
   return r == HYCOL_CAN_OK ? f : NULL;
@@ -315,19 +330,19 @@ static const hycol_can_frame* encode_moteus(hycol_gateway* gw, uint32_t m, const
     const hycol_moteus_address addr = {c->moteus_source, mo->id, 0u};
     return hycol_moteus_encode_stop(&addr, true, f) == HYCOL_CAN_OK ? f : NULL;
   }
-  const float g = mo->gear_ratio, d = mo->direction;
+  const hycol_gw_motor_factors* k = &gw->factors[m];
   hycol_moteus_position_command mc;
-  mc.position = jc->hold ? __builtin_nanf("") : d * (jc->q - mo->zero_offset) * g / TWO_PI;
-  mc.velocity = d * jc->v * g / TWO_PI;
-  mc.feedforward_torque = d * jc->tau / g;
+  mc.position = jc->hold ? __builtin_nanf("") : (jc->q - mo->zero_offset) * k->q_to_motor;
+  mc.velocity = jc->v * k->q_to_motor;
+  mc.feedforward_torque = jc->tau * k->tau_to_motor;
   if (jc->hold) {
     /* moteus caps the kd scale at the kp scale: both at the damping fraction. */
     mc.kp_scale = c->damping_fraction;
     mc.kd_scale = c->damping_fraction;
   } else {
-    /* Host gains per rad at the joint, the drive's per rev at the motor. */
-    mc.kp_scale = clampf(jc->kp / (g * g) * TWO_PI / mo->moteus_kp, 0.0f, 1.0f);
-    mc.kd_scale = clampf(jc->kd / (g * g) * TWO_PI / mo->moteus_kd, 0.0f, 1.0f);
+    /* Host gains per rad at the joint over the drive's per rev at the motor. */
+    mc.kp_scale = clampf(jc->kp * k->kp_to_motor, 0.0f, 1.0f);
+    mc.kd_scale = clampf(jc->kd * k->kd_to_motor, 0.0f, 1.0f);
   }
   mc.watchdog_timeout = gw->moteus_watchdog_s;
   hycol_moteus_position_layout* layout = &gw->moteus_command[m];

@@ -78,6 +78,15 @@ typedef struct {
   uint32_t fresh_ticks;  /* consecutive ticks with a fresh state */
 } hycol_gw_joint_state;
 
+/* Per motor, from its configuration (init): joint-side values times
+ * *_to_motor are the motor's (rad for MIT, rev for moteus; the moteus gains
+ * as fractions of the drive's), motor-side times *_from_motor the joint's. */
+typedef struct {
+  float q_to_motor, q_from_motor;     /* positions and velocities */
+  float tau_to_motor, tau_from_motor; /* torques */
+  float kp_to_motor, kd_to_motor;     /* gains */
+} hycol_gw_motor_factors;
+
 typedef struct {
   hycol_gw_state state;
   uint32_t latched;                          /* HYCOL_GW_FAULT_* */
@@ -113,6 +122,7 @@ typedef struct {
   uint8_t bus_motor_count[HYCOL_GW_MAX_BUSES];
   uint8_t next_slot[HYCOL_GW_MAX_BUSES]; /* round robin per bus */
   uint8_t motor_by_id[HYCOL_GW_MAX_BUSES][256]; /* the motor with that id on that bus; 0xFF: none */
+  hycol_gw_motor_factors factors[HYCOL_GW_MAX_MOTORS];
   bool motor_mode[HYCOL_GW_MAX_MOTORS];  /* MIT: motor mode entered */
   /* moteus: each motor's position command, laid out at init and refilled
    * with every command (hycol_moteus_prepare_position). */
