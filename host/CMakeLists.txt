@@ -32,6 +32,8 @@ add_library(hycol_host
   src/field_plots.cpp
   src/safety_model.cpp
   src/c_tables.cpp
+  src/firmware_model.cpp
+  src/validation.cpp
   src/c_table_writer.cpp
   src/c_text.cpp
   src/gateway_c_writer.cpp
@@ -68,6 +70,7 @@ add_executable(hycol
   tools/hycol/cmd_train.cpp
   tools/hycol/cmd_mirror.cpp
   tools/hycol/cmd_generate.cpp
+  tools/hycol/cmd_validate.cpp
   tools/hycol/cmd_busplan.cpp)
 target_link_libraries(hycol PRIVATE hycol_host hycol_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 # Under the sanitizers the commands' own sources (argument parsing and

@@ -68,5 +68,9 @@ foreach(name hookquad solo12)
     message(FATAL_ERROR "generated/${name} is missing: run `hycol generate host/robots/${name}/robot.yaml -o generated/${name}`")
   endif()
 endforeach()
+# `hycol validate` (#9): the in-memory firmware model against the compiled one,
+# and the validation's counts.
+hycol_add_test(test_validate validate test_validate.cpp)
+target_link_libraries(test_validate PRIVATE hycol_fw_models)
 hycol_add_test(test_generate generate test_generate.cpp test_generated_c.cpp)
 target_link_libraries(test_generate PRIVATE hycol_fw_models)

@@ -17,6 +17,7 @@ Command register_train(CLI::App& app);
 Command register_mirror(CLI::App& app);
 Command register_generate(CLI::App& app);
 Command register_busplan(CLI::App& app);
+Command register_validate(CLI::App& app);
 }  // namespace hycol::cli
 
 int main(int argc, char** argv) {
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   add(&register_mirror);
   add(&register_generate);
   add(&register_busplan);
+  add(&register_validate);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,67 @@
+// The generated model against the truth (#9): the firmware library on the
+// tables `hycol generate` writes (firmware_model.hpp), FCL on the meshes, on
+// N configurations uniform in the sampling ranges. What users care about: no
+// missed collision, and how much of the free range the whole robot loses.
+//
+// Seeded and split in fixed chunks with their own generators, so the counts
+// do not depend on the thread count. The truth covers the model's pairs
+// (pairs.json's capsule and joint-space pairs; the triage's never and always
+// pairs are outside the model).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hycol/firmware_model.hpp"
+#include "hycol/robot_config.hpp"
+#include "hycol/safety_model.hpp"
+
+namespace hycol {
+
+struct ValidationOptions {
+  std::uint64_t samples = 100000;
+  std::uint64_t seed = 1;
+  unsigned threads = 0;  // 0: every core
+  FirmwarePath path = FirmwarePath::Float;
+  std::size_t max_examples = 20;  // missed collisions kept with their configuration
+};
+
+struct PairValidation {
+  std::string name;                 // "A|B"
+  std::string cls;                  // "capsule" or "joint_space"
+  std::uint64_t collisions = 0;     // mesh collisions
+  std::uint64_t missed = 0;         // mesh collision, the model's distance > 0
+  std::uint64_t free = 0;           // meshes apart
+  std::uint64_t flagged_free = 0;   // meshes apart, the model's distance <= 0
+  double lost_range_pct = 0;        // 100 flagged_free / free
+};
+
+struct MissedExample {
+  std::string pair;
+  std::uint64_t sample = 0;
+  std::vector<double> q;
+};
+
+struct ValidationResult {
+  std::string robot;
+  ValidationOptions options;
+  std::uint32_t tables_crc32 = 0;   // of the evaluated path's tables
+  std::uint64_t colliding = 0;      // configurations where some model pair collides on the meshes
+  std::uint64_t missed = 0;         // (configuration, pair) collisions the model did not predict
+  std::uint64_t free = 0;           // configurations where no model pair collides
+  std::uint64_t flagged_free = 0;   // of those, where the model predicts some collision
+  double lost_range_pct = 0;        // 100 flagged_free / free
+  std::vector<PairValidation> pairs;  // the model's order: capsule pairs, then joint-space pairs
+  std::vector<MissedExample> missed_examples;  // the first ones by sample index
+};
+
+using ValidationProgress = std::function<void(std::uint64_t done, std::uint64_t total)>;
+
+// Throws InputError when a model pair names a body without collision
+// geometry, RuntimeFailure when the firmware refuses the tables.
+ValidationResult validate_model(const Robot& robot, const SafetyModelDescription& d, const ValidationOptions& options,
+                                const ValidationProgress& progress = {});
+
+}  // namespace hycol

@@ -1,0 +1,161 @@
+#include "hycol/validation.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+
+#include "hycol/bodies.hpp"
+#include "hycol/collision_scene.hpp"
+#include "hycol/error.hpp"
+#include "hycol/kinematics.hpp"
+#include "hycol/parallel.hpp"
+
+namespace hycol {
+namespace {
+
+constexpr std::uint64_t kChunk = 1024;
+
+struct PairBodies {
+  int a = -1, b = -1;  // indices into the collision bodies
+};
+
+struct ChunkCounts {
+  std::vector<PairValidation> pairs;
+  std::uint64_t colliding = 0, missed = 0, free = 0, flagged_free = 0;
+  std::vector<MissedExample> examples;
+};
+
+int body_named(const Model& model, const std::vector<Body>& bodies, const std::string& name,
+               const std::string& pair) {
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+    if (model.links[static_cast<std::size_t>(bodies[b].link)].name == name) return static_cast<int>(b);
+  throw InputError("model pair '" + pair + "': body '" + name + "' has no collision geometry in the URDF");
+}
+
+}  // namespace
+
+ValidationResult validate_model(const Robot& robot, const SafetyModelDescription& d, const ValidationOptions& options,
+                                const ValidationProgress& progress) {
+  const Model& model = robot.model;
+  const FirmwareModel fw(d, options.path);
+  const std::vector<Body> bodies = collision_bodies(model);
+  const std::vector<std::string>& names = fw.pair_names();
+  std::vector<PairBodies> pair_bodies;
+  for (const std::string& name : names) {
+    const std::size_t bar = name.find('|');
+    if (bar == std::string::npos) throw InputError("model pair '" + name + "': not of the form A|B");
+    pair_bodies.push_back({body_named(model, bodies, name.substr(0, bar), name),
+                           body_named(model, bodies, name.substr(bar + 1), name)});
+  }
+  if (static_cast<std::size_t>(model.nq()) != d.joint_names.size())
+    throw InputError(d.config_path + ": the model has " + std::to_string(d.joint_names.size()) +
+                     " joints, the URDF " + std::to_string(model.nq()));
+
+  const std::size_t capsule_pairs = d.capsule_pairs.size();
+  const std::uint64_t chunks = (options.samples + kChunk - 1) / kChunk;
+  std::vector<ChunkCounts> per_chunk(chunks);
+  const CollisionModel cmodel(model);
+  const unsigned threads = thread_count(options.threads, chunks);
+  std::atomic<std::uint64_t> next{0}, done{0};
+  std::mutex failure_mutex;
+  std::string failure;
+
+  auto worker = [&]() {
+    try {
+      CollisionData cdata(cmodel);
+      Data data(model);
+      FirmwareModel::Scratch scratch(fw);
+      Eigen::VectorXd q(model.nq());
+      std::vector<double> distance(names.size());
+      for (std::uint64_t chunk = next++; chunk < chunks; chunk = next++) {
+        std::mt19937_64 rng = chunk_generator(options.seed, chunk);
+        ChunkCounts& c = per_chunk[chunk];
+        c.pairs.resize(names.size());
+        const std::uint64_t first = chunk * kChunk, last = std::min(options.samples, first + kChunk);
+        for (std::uint64_t s = first; s < last; ++s) {
+          for (int i = 0; i < model.nq(); ++i) {
+            const Interval& r = model.sampling_range[static_cast<std::size_t>(i)];
+            q[i] = r.lower + (r.upper - r.lower) * uniform01(rng);
+          }
+          fw.distances(q.data(), scratch, distance.data());
+          forward_kinematics(model, data, q);
+          cdata.update(data);
+          bool any_hit = false, any_flag = false;
+          for (std::size_t p = 0; p < names.size(); ++p) {
+            const Body& A = bodies[static_cast<std::size_t>(pair_bodies[p].a)];
+            const Body& B = bodies[static_cast<std::size_t>(pair_bodies[p].b)];
+            const bool hit = collide_elements(cdata, A.elements, B.elements);
+            const bool flagged = distance[p] <= 0.0;
+            PairValidation& pv = c.pairs[p];
+            any_hit = any_hit || hit;
+            any_flag = any_flag || flagged;
+            if (hit) {
+              ++pv.collisions;
+              if (!flagged) {
+                ++pv.missed;
+                ++c.missed;
+                if (c.examples.size() < options.max_examples)
+                  c.examples.push_back({names[p], s, std::vector<double>(q.data(), q.data() + q.size())});
+              }
+            } else {
+              ++pv.free;
+              pv.flagged_free += flagged;
+            }
+          }
+          if (any_hit) {
+            ++c.colliding;
+          } else {
+            ++c.free;
+            c.flagged_free += any_flag;
+          }
+        }
+        done += last - first;
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (failure.empty()) failure = e.what();
+      next = chunks;
+    }
+  };
+  run_parallel(
+      threads, [&](unsigned) { worker(); },
+      [&]() {
+        if (progress) progress(done, options.samples);
+      });
+  if (!failure.empty()) throw RuntimeFailure("validate: " + failure);
+  if (progress) progress(options.samples, options.samples);
+
+  // Reduced in chunk order: the same result whatever thread ran what.
+  ValidationResult result;
+  result.robot = d.name;
+  result.options = options;
+  result.tables_crc32 = fw.crc32();
+  result.pairs.resize(names.size());
+  for (std::size_t p = 0; p < names.size(); ++p) {
+    result.pairs[p].name = names[p];
+    result.pairs[p].cls = p < capsule_pairs ? "capsule" : "joint_space";
+  }
+  for (const ChunkCounts& c : per_chunk) {
+    result.colliding += c.colliding;
+    result.missed += c.missed;
+    result.free += c.free;
+    result.flagged_free += c.flagged_free;
+    for (std::size_t p = 0; p < c.pairs.size(); ++p) {
+      PairValidation& r = result.pairs[p];
+      r.collisions += c.pairs[p].collisions;
+      r.missed += c.pairs[p].missed;
+      r.free += c.pairs[p].free;
+      r.flagged_free += c.pairs[p].flagged_free;
+    }
+    for (const MissedExample& e : c.examples)
+      if (result.missed_examples.size() < options.max_examples) result.missed_examples.push_back(e);
+  }
+  auto pct = [](std::uint64_t part, std::uint64_t whole) {
+    return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
+  };
+  result.lost_range_pct = pct(result.flagged_free, result.free);
+  for (PairValidation& p : result.pairs) p.lost_range_pct = pct(p.flagged_free, p.free);
+  return result;
+}
+
+}  // namespace hycol

@@ -1,0 +1,160 @@
+// hycol validate (#9): the firmware model built in memory is the generated
+// one, and the validation's counts are right: invariants, independence from
+// the thread count, and a model made to miss collisions is caught with the
+// configurations where it does.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "hycol/bodies.hpp"
+#include "hycol/collision_scene.hpp"
+#include "hycol/firmware_model.hpp"
+#include "hycol/kinematics.hpp"
+#include "hycol/validation.hpp"
+#include "hycol_model_hookquad.h"
+#include "test_support.hpp"
+
+namespace {
+
+using namespace hycol;
+
+struct Hookquad {
+  Robot robot = load_robot(hycol::test::source_path("host/robots/hookquad/robot.yaml"));
+  SafetyModelDescription d = describe_safety_model(robot);
+};
+
+const Hookquad& hookquad() {
+  static const Hookquad h;
+  return h;
+}
+
+// The same CRC-32 as the committed generated tables, and the same distances
+// bit for bit as the compiled ones, on both paths.
+TEST(FirmwareModel, InMemoryTablesAreTheGeneratedOnes) {
+  const FirmwareModel f(hookquad().d, FirmwarePath::Float), q(hookquad().d, FirmwarePath::Fixed);
+  EXPECT_EQ(f.crc32(), hycol_hookquad_info.crc32_f32);
+  EXPECT_EQ(q.crc32(), hycol_hookquad_info.crc32_q);
+  ASSERT_EQ(f.pair_count(), static_cast<std::size_t>(hycol_hookquad_f32.capsule_pair_count +
+                                                     hycol_hookquad_f32.joint_space_pair_count));
+  FirmwareModel::Scratch sf(f), sq(q);
+  hycol_data_f32 df;
+  hycol_data_q dq;
+  hycol_data_f32_init(&df);
+  hycol_data_q_init(&dq);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-2.5, 2.5);
+  const std::size_t n = hookquad().d.joint_names.size();
+  std::vector<double> out(f.pair_count());
+  for (int k = 0; k < 200; ++k) {
+    std::vector<double> qd(n);
+    float qf[HYCOL_MAX_JOINTS] = {}, vf[HYCOL_MAX_JOINTS] = {};
+    int32_t qq[HYCOL_MAX_JOINTS] = {}, vq[HYCOL_MAX_JOINTS] = {};
+    for (std::size_t j = 0; j < n; ++j) {
+      qd[j] = u(rng);
+      qf[j] = static_cast<float>(qd[j]);
+      qq[j] = to_fixed(qd[j], HYCOL_Q_ANGLE_FRAC);
+    }
+    ASSERT_EQ(hycol_evaluate_f32(&hycol_hookquad_f32, &df, qf, vf), HYCOL_OK);
+    f.distances(qd.data(), sf, out.data());
+    for (std::size_t p = 0; p < out.size(); ++p) ASSERT_EQ(out[p], static_cast<double>(df.distance[p])) << k << " " << p;
+    ASSERT_EQ(hycol_evaluate_q(&hycol_hookquad_q, &dq, qq, vq), HYCOL_OK);
+    q.distances(qd.data(), sq, out.data());
+    for (std::size_t p = 0; p < out.size(); ++p)
+      ASSERT_EQ(out[p], std::ldexp(static_cast<double>(dq.distance[p]), -HYCOL_Q_DISTANCE_FRAC)) << k << " " << p;
+  }
+}
+
+TEST(Validate, CountsAddUpAndDoNotDependOnThreads) {
+  ValidationOptions o;
+  o.samples = 3000;  // three chunks
+  o.threads = 1;
+  const ValidationResult a = validate_model(hookquad().robot, hookquad().d, o);
+  o.threads = 2;
+  const ValidationResult b = validate_model(hookquad().robot, hookquad().d, o);
+  EXPECT_EQ(a.colliding + a.free, o.samples);
+  std::uint64_t missed = 0;
+  for (std::size_t p = 0; p < a.pairs.size(); ++p) {
+    const PairValidation& x = a.pairs[p];
+    EXPECT_EQ(x.collisions + x.free, o.samples) << x.name;
+    EXPECT_LE(x.flagged_free, x.free) << x.name;
+    EXPECT_GE(x.lost_range_pct, 0.0);
+    EXPECT_LE(x.lost_range_pct, 100.0);
+    missed += x.missed;
+    EXPECT_EQ(x.collisions, b.pairs[p].collisions) << x.name;
+    EXPECT_EQ(x.flagged_free, b.pairs[p].flagged_free) << x.name;
+    EXPECT_EQ(x.cls, p < hookquad().d.capsule_pairs.size() ? "capsule" : "joint_space");
+  }
+  EXPECT_EQ(missed, a.missed);
+  EXPECT_EQ(a.colliding, b.colliding);
+  EXPECT_EQ(a.flagged_free, b.flagged_free);
+  EXPECT_EQ(a.missed, 0u);  // the committed model is conservative (docs/validate.md)
+  EXPECT_GT(a.colliding, 0u);
+  EXPECT_GT(a.free, 0u);
+  o.seed = 2;
+  const ValidationResult c = validate_model(hookquad().robot, hookquad().d, o);
+  EXPECT_NE(a.colliding * 100000 + a.flagged_free, c.colliding * 100000 + c.flagged_free);  // other configurations
+}
+
+// Capsules shrunk to a quarter of their radius no longer contain the legs:
+// the validation must report misses, each at a configuration where FCL says
+// the meshes collide and the model's distance is positive.
+TEST(Validate, AModelThatMissesIsCaughtWithItsConfigurations) {
+  SafetyModelDescription d = hookquad().d;
+  for (auto& c : d.capsules) c.capsule.radius *= 0.25;
+  ValidationOptions o;
+  o.samples = 2000;
+  o.max_examples = 5;
+  const ValidationResult r = validate_model(hookquad().robot, d, o);
+  ASSERT_GT(r.missed, 0u);
+  ASSERT_EQ(r.missed_examples.size(), 5u);
+  const Model& model = hookquad().robot.model;
+  const CollisionModel cmodel(model);
+  CollisionData cdata(cmodel);
+  Data data(model);
+  const std::vector<Body> bodies = collision_bodies(model);
+  const FirmwareModel fw(d, FirmwarePath::Float);
+  FirmwareModel::Scratch scratch(fw);
+  std::vector<double> distance(fw.pair_count());
+  for (const MissedExample& e : r.missed_examples) {
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(e.q.data(), static_cast<Eigen::Index>(e.q.size()));
+    forward_kinematics(model, data, q);
+    cdata.update(data);
+    const std::size_t bar = e.pair.find('|');
+    const int a = body_of_link(bodies, model.link_index(e.pair.substr(0, bar)));
+    const int b = body_of_link(bodies, model.link_index(e.pair.substr(bar + 1)));
+    ASSERT_GE(a, 0);
+    ASSERT_GE(b, 0);
+    EXPECT_TRUE(collide_elements(cdata, bodies[static_cast<std::size_t>(a)].elements,
+                                 bodies[static_cast<std::size_t>(b)].elements))
+        << e.pair;
+    fw.distances(e.q.data(), scratch, distance.data());
+    std::size_t p = 0;
+    while (p < fw.pair_count() && fw.pair_names()[p] != e.pair) ++p;
+    ASSERT_LT(p, fw.pair_count());
+    EXPECT_GT(distance[p], 0.0) << e.pair;
+  }
+}
+
+TEST(CliValidate, JsonHasTheIssuesKeysAndTablesAreChecked) {
+  const auto r = hycol::test::run_cli({"validate", hycol::test::source_path("host/robots/hookquad/robot.yaml"),
+                                       "--samples", "1500", "--json", "--tables",
+                                       hycol::test::source_path("generated/hookquad")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"robot", "samples", "colliding", "missed", "lost_range_pct", "path", "pairs", "missed_examples"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["robot"], "hookquad");
+  EXPECT_EQ(j["samples"], 1500);
+  EXPECT_EQ(j["path"], "float");
+  ASSERT_FALSE(j["pairs"].empty());
+  for (const char* key : {"name", "class", "lost_range_pct", "missed"}) EXPECT_TRUE(j["pairs"][0].contains(key)) << key;
+  // Tables of another robot: refused, one line naming the folder.
+  const auto bad = hycol::test::run_cli({"validate", hycol::test::source_path("host/robots/hookquad/robot.yaml"),
+                                         "--samples", "10", "--tables", hycol::test::source_path("generated/solo12")});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("generated/solo12"), std::string::npos) << bad.err;
+}
+
+}  // namespace
