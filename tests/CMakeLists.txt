@@ -1,2 +1,5 @@
 include(GoogleTest)
 add_subdirectory(host)
+if(TARGET hycol-softboard)
+  add_subdirectory(e2e)
+endif()

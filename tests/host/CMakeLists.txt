@@ -68,6 +68,11 @@ foreach(name hookquad solo12)
     message(FATAL_ERROR "generated/${name} is missing: run `hycol generate host/robots/${name}/robot.yaml -o generated/${name}`")
   endif()
 endforeach()
+# The soft-board's SocketCAN layer (boards/linux-vcan), without CAN in the kernel.
+if(TARGET hycol_board_socketcan)
+  hycol_add_test(test_socketcan loop test_socketcan.cpp)
+  target_link_libraries(test_socketcan PRIVATE hycol_board_socketcan)
+endif()
 # `hycol validate` (#9): the in-memory firmware model against the compiled one,
 # and the validation's counts.
 hycol_add_test(test_validate validate test_validate.cpp)

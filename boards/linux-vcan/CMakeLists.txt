@@ -1,0 +1,32 @@
+# The soft-board: the gateway loop on Linux SocketCAN (docs/softboard.md).
+# Host builds on Linux only. Every generated robot with a gateway
+# configuration (generated/<name>/<name>_gateway.c) is linked in and picked
+# by --model.
+hycol_generated_models(softboard_model_names)
+set(SOFTBOARD_INCLUDES "")
+set(SOFTBOARD_ENTRIES "")
+set(softboard_targets "")
+foreach(name IN LISTS softboard_model_names)
+  if(TARGET hycol_gateway_${name})
+    string(APPEND SOFTBOARD_INCLUDES "#include \"hycol_gateway_${name}.h\"\n#include \"hycol_model_${name}.h\"\n")
+    string(APPEND SOFTBOARD_ENTRIES "    {\"${name}\", &hycol_${name}_gateway, &hycol_${name}_f32},\n")
+    list(APPEND softboard_targets hycol_gateway_${name})
+  endif()
+endforeach()
+if(NOT softboard_targets)
+  message(FATAL_ERROR "boards/linux-vcan: no generated robot has a gateway configuration (a can: section)")
+endif()
+configure_file(softboard_models.h.in "${CMAKE_CURRENT_BINARY_DIR}/softboard_models.h" @ONLY)
+configure_file(softboard_models.c.in "${CMAKE_CURRENT_BINARY_DIR}/softboard_models.c" @ONLY)
+
+add_library(hycol_board_socketcan STATIC src/socketcan.c)
+target_include_directories(hycol_board_socketcan PUBLIC include)
+target_link_libraries(hycol_board_socketcan PUBLIC hycol_fw_loop)
+set_target_properties(hycol_board_socketcan PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(hycol_board_socketcan PRIVATE -Wall -Wextra -Wconversion -Werror)
+
+add_executable(hycol-softboard src/softboard.c "${CMAKE_CURRENT_BINARY_DIR}/softboard_models.c")
+target_include_directories(hycol-softboard PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
+target_link_libraries(hycol-softboard PRIVATE hycol_board_socketcan ${softboard_targets})
+set_target_properties(hycol-softboard PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(hycol-softboard PRIVATE -Wall -Wextra -Wconversion -Werror)

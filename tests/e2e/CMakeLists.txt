@@ -1,0 +1,20 @@
+# End to end on real SocketCAN (label e2e; docs/softboard.md): the soft-board
+# and its peers on vcan interfaces inside user-mode Linux
+# (boards/linux-vcan/uml-run.sh), where the host kernel has no CAN. Not in the
+# sanitizer run: ASan aborts inside user-mode Linux (../shared/NOTES.md); the
+# same code runs there in the host tests (test_gateway, test_socketcan).
+set(uml "${PROJECT_SOURCE_DIR}/boards/linux-vcan/uml-run.sh")
+foreach(robot hookquad solo12)
+  if(NOT TARGET hycol_gateway_${robot})
+    continue()
+  endif()
+  set(fd "")
+  if(robot STREQUAL "solo12")
+    set(fd ":fd") # moteus: CAN FD motor buses
+  endif()
+  add_test(NAME e2e.softboard.smoke.${robot}
+    COMMAND "${uml}" --vcan vcan0${fd} --vcan vcan1${fd} --vcan vcanh:fd --
+      "${CMAKE_CURRENT_SOURCE_DIR}/softboard_smoke.sh" $<TARGET_FILE:hycol-softboard> ${robot}
+      "${CMAKE_CURRENT_BINARY_DIR}/softboard-smoke-${robot}")
+  set_tests_properties(e2e.softboard.smoke.${robot} PROPERTIES LABELS e2e TIMEOUT 300)
+endforeach()
