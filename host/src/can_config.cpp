@@ -581,6 +581,13 @@ CanConfig parse_can_root(const YAML::Node& root, const std::string& file, int li
              "required key is missing (the moteus drives' kd_scale in the safe state, (0, 1])");
     }
 
+    // The gateway sets each moteus servo's watchdog to four reply timeouts,
+    // an int16 register of milliseconds (HYCOL_GW_MOTEUS_FORMAT): ±32.767 s.
+    if (any_moteus && c.driver_reply_us * 4 > 32767000.0)
+      r.fail(reply, "can.timeouts.driver_reply_us",
+             num(c.driver_reply_us) + " µs: with moteus motors at most 8191750 µs (the servos' watchdog, four reply "
+             "timeouts, is an int16 of ms)");
+
     if (const YAML::Node source = root["moteus_source"]) {
       if (!any_moteus) r.fail(source, "can.moteus_source", "no motor speaks moteus");
       c.moteus_source = static_cast<int>(r.integer(source, "can.moteus_source", 0x7F));

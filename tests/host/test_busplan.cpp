@@ -596,6 +596,21 @@ TEST(CanConfigErrors, EachOneLineNamingTheField) {
   }
 }
 
+// The moteus servos' watchdog (four reply timeouts) is an int16 register of
+// ms: a reply timeout beyond 8.19 s cannot be sent, so it is refused here
+// rather than by the gateway at boot.
+TEST(CanConfigErrors, MoteusWatchdogMustFitItsRegister) {
+  const std::string ok = replace(one_bus(6, "moteus"), "driver_reply_us: 50000", "driver_reply_us: 8191750");
+  EXPECT_NO_THROW(hycol::load_can_config(write_can(ok)));
+  const std::string text = replace(one_bus(6, "moteus"), "driver_reply_us: 50000", "driver_reply_us: 8200000");
+  const std::string path = write_can(text);
+  expect_error(input_error([&] { hycol::load_can_config(path); }), path, line_of(text, "timeouts"),
+               "can.timeouts.driver_reply_us", "at most 8191750 µs");
+  // MIT has no such register.
+  EXPECT_NO_THROW(hycol::load_can_config(
+      write_can(replace(one_bus(6, "mit"), "driver_reply_us: 50000", "driver_reply_us: 8200000"))));
+}
+
 TEST(CanConfigErrors, JointsAgainstTheModelExitTwo) {
   const std::string text = hookquad_can();
   struct Case {

@@ -180,6 +180,23 @@ TEST(CanMit, RangesValidIsTheCodecsCheck) {
   EXPECT_TRUE(hycol_mit_ranges_valid(&ak()));
   EXPECT_TRUE(hycol_mit_ranges_valid(&hycol_mit_ranges_mini_cheetah));
   EXPECT_FALSE(hycol_mit_ranges_valid(nullptr));
+  {
+    hycol_mit_ranges r = ak();
+    r.p_min = r.p_max;  // an empty span
+    EXPECT_FALSE(hycol_mit_ranges_valid(&r));
+    r = ak();
+    r.t_min = 20.0f;  // min above max
+    EXPECT_FALSE(hycol_mit_ranges_valid(&r));
+    r = ak();
+    r.kp_max = 0.0f;
+    EXPECT_FALSE(hycol_mit_ranges_valid(&r));
+    r = ak();
+    r.kd_max = -1.0f;
+    EXPECT_FALSE(hycol_mit_ranges_valid(&r));
+    r = ak();
+    r.reply = static_cast<hycol_mit_reply_format>(7);
+    EXPECT_FALSE(hycol_mit_ranges_valid(&r));
+  }
   const float ends[] = {kNan, kInf, -kInf, 2e30f, -2e30f};
   for (int field = 0; field < 8; ++field) {
     for (float bad : ends) {
@@ -204,7 +221,13 @@ TEST(CanMit, RangesValidIsTheCodecsCheck) {
     a.data[0] = 3;
     a.len = static_cast<std::uint8_t>(ak().reply);
     ASSERT_EQ(hycol_mit_decode_reply(&ak(), 3, &a, &ra), hycol_mit_decode_reply_prevalidated(&ak(), 3, &a, &rb));
-    ASSERT_EQ(std::memcmp(&ra, &rb, sizeof ra), 0) << k;
+    ASSERT_EQ(ra.motor_id, rb.motor_id) << k;  // field by field: the struct has padding
+    ASSERT_EQ(ra.position, rb.position) << k;
+    ASSERT_EQ(ra.velocity, rb.velocity) << k;
+    ASSERT_EQ(ra.torque, rb.torque) << k;
+    ASSERT_EQ(ra.has_status, rb.has_status) << k;
+    ASSERT_EQ(ra.temperature_raw, rb.temperature_raw) << k;
+    ASSERT_EQ(ra.error, rb.error) << k;
   }
 }
 
@@ -808,6 +831,54 @@ TEST(CanMoteus, StandardReplyReadsAsTheSubframeWalk) {
   }
   EXPECT_GT(agreed, 1000);
   EXPECT_GT(malformed, 100);
+  // NOP padding after the standard reply (lengths 20, 24) keeps the fixed
+  // offsets; anything else after it is walked, and counts (a later fault
+  // subframe overrides the first).
+  const std::string standard = "2404000a005000000170ff230d181400";
+  hycol_moteus_reply r16{}, r20{}, r24{}, tail{};
+  ASSERT_EQ(decode(standard, &r16), HYCOL_CAN_OK);
+  ASSERT_EQ(decode(standard + "50505050", &r20), HYCOL_CAN_OK);
+  ASSERT_EQ(decode(standard + "5050505050505050", &r24), HYCOL_CAN_OK);
+  EXPECT_EQ(std::memcmp(&r16, &r20, sizeof r16), 0);
+  EXPECT_EQ(std::memcmp(&r16, &r24, sizeof r16), 0);
+  ASSERT_EQ(decode(standard + "210f0550", &tail), HYCOL_CAN_OK);
+  EXPECT_EQ(r16.fault, 0);
+  EXPECT_EQ(tail.fault, 5);
+  EXPECT_EQ(tail.position, r16.position);
+}
+
+// Every encoder writes every field, the reserved bytes included: a board that
+// copies frames a word at a time never sends stack bytes.
+TEST(CanFrame, EncodersClearTheReservedBytes) {
+  auto filled = [] {
+    hycol_can_frame f;
+    std::memset(&f, 0xEE, sizeof f);
+    return f;
+  };
+  hycol_can_frame f = filled();
+  const hycol_mit_command c{0.1f, 0.2f, 1.0f, 0.1f, 0.3f};
+  ASSERT_EQ(hycol_mit_encode_command(&hycol_mit_ranges_mini_cheetah, 1, &c, &f), HYCOL_CAN_OK);
+  EXPECT_EQ(f.reserved[0] | f.reserved[1], 0);
+  f = filled();
+  ASSERT_EQ(hycol_mit_encode_special(1, HYCOL_MIT_EXIT_MOTOR_MODE, &f), HYCOL_CAN_OK);
+  EXPECT_EQ(f.reserved[0] | f.reserved[1], 0);
+  f = filled();
+  hycol_mit_reply r{};
+  r.motor_id = 1;
+  ASSERT_EQ(hycol_mit_encode_reply(&hycol_mit_ranges_mini_cheetah, &r, &f), HYCOL_CAN_OK);
+  EXPECT_EQ(f.reserved[0] | f.reserved[1], 0);
+  f = filled();
+  ASSERT_EQ(hycol_moteus_encode_stop(&kHostToServo1, true, &f), HYCOL_CAN_OK);
+  EXPECT_EQ(f.reserved[0] | f.reserved[1], 0);
+  f = filled();
+  const hycol_moteus_position_format fmt = format16();
+  const hycol_moteus_position_command mc{0.01f, 0.0f, 0.0f, 1.0f, 1.0f, 0.0f};
+  ASSERT_EQ(hycol_moteus_encode_position(&kHostToServo1, &mc, &fmt, true, &f), HYCOL_CAN_OK);
+  EXPECT_EQ(f.reserved[0] | f.reserved[1], 0);
+  hycol_moteus_position_layout layout;
+  std::memset(&layout, 0xEE, sizeof layout);
+  ASSERT_EQ(hycol_moteus_prepare_position(&kHostToServo1, &fmt, true, &layout), HYCOL_CAN_OK);
+  EXPECT_EQ(layout.frame.reserved[0] | layout.frame.reserved[1], 0);
 }
 
 }  // namespace

@@ -143,6 +143,7 @@ struct World {
   bool mute[12] = {};             // drivers that stopped answering
   hycol_host_joint_command host[12] = {};
   bool host_streaming = true;
+  unsigned host_frames = 3;  // bit k: the controller sends its frame k (joints 6k..6k+5)
   uint8_t host_flags = 0;
   std::vector<hycol_can_frame> last_sent[HYCOL_GW_MAX_BUSES];
 
@@ -165,6 +166,7 @@ struct World {
 
   void stream_host() {
     for (uint8_t first = 0; first < 12; first += 6) {
+      if ((host_frames & (1u << (first / 6))) == 0) continue;
       hycol_host_command c{};
       c.first = first;
       c.count = 6;
@@ -189,8 +191,9 @@ struct World {
         const hycol_gw_motor* mo = motor_for(bus, id);
         ASSERT_NE(mo, nullptr) << "a frame to no motor: id " << f.id;
         if (mute[mo->joint]) continue;
-        // The motor side: joint = direction · motor.
-        board.rx[bus].push_back(mit_reply(mo->mit, mo->id, mo->direction * q[mo->joint], 0.0f, 0.0f));
+        // The motor side: motor = direction · (joint - zero offset) · gear ratio.
+        board.rx[bus].push_back(
+            mit_reply(mo->mit, mo->id, mo->direction * (q[mo->joint] - mo->zero_offset) * mo->gear_ratio, 0.0f, 0.0f));
       }
     }
     board.now += kTick;
@@ -594,6 +597,8 @@ TEST(HostLink, StateFrameInPlaceIsTheEncodedOne) {
   EXPECT_EQ(a.flags, b.flags);
   EXPECT_EQ(std::memcmp(a.data, b.data, 64), 0);
   for (int i = 48; i < 64; ++i) EXPECT_EQ(a.data[i], 0) << i;  // after the last joint: cleared
+  EXPECT_EQ(a.reserved[0] | a.reserved[1], 0);
+  EXPECT_EQ(b.reserved[0] | b.reserved[1], 0);
   hycol_host_state d;
   ASSERT_EQ(hycol_host_decode_state(&a, &d), HYCOL_CAN_OK);
   EXPECT_NEAR(d.joint[0].q, 0.1234f, HYCOL_HOST_Q_LSB / 2);
@@ -756,6 +761,109 @@ TEST(Gateway, MoteusSafeHoldsThePositionWithDampingScalesAndRelaysWhenArmed) {
   tick(33);
   EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
   EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_DRIVER, 0u);
+}
+
+// A host stream missing one of its two frames: never armed; and a frame that
+// stops once armed trips the host timeout (freshness is the oldest joint
+// command's, worked out per host frame).
+TEST(Gateway, HalfAHostStreamNeverArmsAndLosingHalfTimesOut) {
+  World w;
+  ASSERT_EQ(w.init(), 0);
+  w.host_frames = 1;  // joints 0..5 only
+  w.host_flags = HYCOL_HOST_ARM;
+  w.run(60);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_WAIT_DRIVERS);
+  w.host_frames = 3;
+  w.run(5);
+  ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
+  w.host_flags = 0;
+  w.host_frames = 1;  // joints 6..11 go stale
+  const int timeout_ticks = static_cast<int>(w.config.host_timeout_us / kTick);
+  w.run(timeout_ticks - 2);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_ARMED) << "still inside the timeout";
+  w.run(4);
+  EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
+  EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_HOST_TIMEOUT, 0u);
+}
+
+// Gear ratios, directions and zero offsets (the bundled robots have none):
+// the precomputed per-motor factors against the formulas, both ways, both
+// protocols. MIT on bus 0, moteus on bus 1, g = 9, alternating directions.
+TEST(Gateway, GearedMotorsConvertBothWays) {
+  World w;
+  w.config.buses[1] = {"can1", 1000000u, 5000000u, 1u};
+  const float kTwoPi = 6.2831853f;
+  for (uint8_t m = 0; m < 12; ++m) {
+    hycol_gw_motor& mo = w.config.motors[m];
+    mo.gear_ratio = 9.0f;
+    mo.zero_offset = m % 3 == 0 ? 0.3f : -0.2f;
+    mo.torque_limit = 2.0f;
+    if (m >= 6) {
+      mo.protocol = HYCOL_GW_MOTEUS;
+      mo.moteus_kp = 50.0f;  // N·m/rev at the motor
+      mo.moteus_kd = 2.0f;
+    }
+  }
+  ASSERT_EQ(w.init(), 0);
+  for (int j = 0; j < 12; ++j) w.q[j] = 0.05f * static_cast<float>(j % 4) - 0.05f;
+  auto tick = [&] {
+    w.tick();
+    w.board.rx[1].clear();  // moteus answers, motor side in rev
+    for (const hycol_can_frame& f : w.last_sent[1]) {
+      const hycol_gw_motor* mo = w.motor_for(1, static_cast<uint8_t>(f.id & 0x7F));
+      ASSERT_NE(mo, nullptr);
+      const float rev = mo->direction * (w.q[mo->joint] - mo->zero_offset) * mo->gear_ratio / kTwoPi;
+      w.board.rx[1].push_back(moteus_reply(mo->id, rev, 0.0f, 0.05f, 0));
+    }
+  };
+  w.host_flags = HYCOL_HOST_ARM;
+  for (int k = 0; k < 40; ++k) tick();
+  ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
+  // Replies to the joint: MIT 16-bit positions (25 rad / 65535 at the motor),
+  // moteus 1e-4 rev, both divided by the gear ratio at the joint.
+  for (int j = 0; j < 12; ++j) {
+    const float step = j < 6 ? 25.0f / 65535.0f : 1e-4f * kTwoPi;
+    EXPECT_NEAR(w.gw.joint[j].q, w.q[j], step / 9.0f) << j;
+  }
+  for (int j = 6; j < 12; ++j) EXPECT_NEAR(w.gw.joint[j].tau, w.config.motors[j].direction * 0.05f * 9.0f, 0.01f * 9.0f) << j;
+  for (int j = 0; j < 12; ++j) w.host[j] = {w.q[j] + 0.1f, 0.2f, 30.0f, 0.4f, 0.5f};
+  w.host_flags = 0;
+  for (int k = 0; k < 30; ++k) tick();
+  ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
+  int mit = 0, moteus = 0;
+  for (uint8_t bus = 0; bus < 2; ++bus)
+    for (const hycol_can_frame& f : w.last_sent[bus]) {
+      const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(bus == 0 ? f.id : f.id & 0x7F));
+      ASSERT_NE(mo, nullptr);
+      const int j = mo->joint;
+      const float d = mo->direction, g = mo->gear_ratio;
+      const float tau = std::min(2.0f, std::max(-2.0f, w.host[j].tau + w.gw.tau_safety[j]));
+      if (bus == 0) {
+        if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE)) continue;
+        const MitCommand c = decode_mit_command(mo->mit, f);
+        EXPECT_NEAR(c.p, d * (w.host[j].q - mo->zero_offset) * g, 25.0f / 65535.0f * 1.01f) << j;
+        EXPECT_NEAR(c.v, d * w.host[j].v * g, 130.0f / 4095.0f * 1.01f) << j;
+        EXPECT_NEAR(c.kp, 30.0f / (g * g), 500.0f / 4095.0f * 1.01f) << j;
+        EXPECT_NEAR(c.kd, 0.4f / (g * g), 5.0f / 4095.0f * 1.01f) << j;
+        EXPECT_NEAR(c.t, d * tau / g, 36.0f / 4095.0f * 1.01f) << j;
+        ++mit;
+      } else {
+        const uint8_t* b = f.data;
+        const auto i32 = [&](int at) {
+          return static_cast<int32_t>(static_cast<uint32_t>(b[at]) | (uint32_t(b[at + 1]) << 8) |
+                                      (uint32_t(b[at + 2]) << 16) | (uint32_t(b[at + 3]) << 24));
+        };
+        const auto i16 = [&](int at) { return static_cast<int16_t>(b[at] | (b[at + 1] << 8)); };
+        EXPECT_NEAR(i32(5) / 100000.0f, d * (w.host[j].q - mo->zero_offset) * g / kTwoPi, 1e-5f) << j;
+        EXPECT_NEAR(i32(9) / 100000.0f, d * w.host[j].v * g / kTwoPi, 1e-5f) << j;
+        EXPECT_NEAR(i16(15) / 100.0f, d * tau / g, 0.01f) << j;
+        EXPECT_NEAR(i16(17) / 32767.0f, 30.0f / (g * g) * kTwoPi / mo->moteus_kp, 1.0f / 32767.0f) << j;
+        EXPECT_NEAR(i16(19) / 32767.0f, 0.4f / (g * g) * kTwoPi / mo->moteus_kd, 1.0f / 32767.0f) << j;
+        ++moteus;
+      }
+    }
+  EXPECT_GT(mit, 0);
+  EXPECT_GT(moteus, 0);
 }
 
 }  // namespace

@@ -39,8 +39,12 @@ static uint32_t to_code(float x, float lo, float hi, uint32_t max_code) {
   if (x < lo) x = lo;
   if (x > hi) x = hi;
   const float code = (x - lo) * (float)max_code / (hi - lo);
-  const uint32_t u = (uint32_t)code;
-  return u > max_code ? max_code : u;
+  /* The cast is defined only inside the range: with valid ranges code is in
+   * [0, max_code] already, with corrupt ones (the *_prevalidated calls do
+   * not check them) it may be NaN or infinite. */
+  if (!(code > 0.0f)) return 0u;
+  if (code >= (float)max_code) return max_code;
+  return (uint32_t)code;
 }
 
 static float from_code(uint32_t code, float lo, float hi, uint32_t max_code) {
@@ -71,6 +75,7 @@ int32_t hycol_mit_encode_command_prevalidated(const hycol_mit_ranges* ranges, ui
   out->id = motor_id;
   out->len = 8u;
   out->flags = 0u;
+  out->reserved[0] = out->reserved[1] = 0u;
   out->data[0] = (uint8_t)(p >> 8);
   out->data[1] = (uint8_t)(p & 0xFFu);
   out->data[2] = (uint8_t)(v >> 4);
@@ -117,6 +122,7 @@ int32_t hycol_mit_encode_special(uint8_t motor_id, hycol_mit_special which, hyco
   out->id = motor_id;
   out->len = 8u;
   out->flags = 0u;
+  out->reserved[0] = out->reserved[1] = 0u;
   for (uint32_t i = 0; i < 7u; ++i) out->data[i] = 0xFFu;
   out->data[7] = (uint8_t)which;
   return HYCOL_CAN_OK;
@@ -148,6 +154,7 @@ int32_t hycol_mit_encode_reply(const hycol_mit_ranges* ranges, const hycol_mit_r
   out->id = 0u;
   out->len = (uint8_t)ranges->reply;
   out->flags = 0u;
+  out->reserved[0] = out->reserved[1] = 0u;
   out->data[0] = reply->motor_id;
   out->data[1] = (uint8_t)(p >> 8);
   out->data[2] = (uint8_t)(p & 0xFFu);

@@ -173,6 +173,7 @@ static int32_t finish(writer* w, const hycol_moteus_address* addr, bool reply, h
   if (len == 0u) return HYCOL_CAN_ERR_CAPACITY;
   out->id = id;
   out->flags = flags;
+  out->reserved[0] = out->reserved[1] = 0u;
   out->len = len;
   /* Whole blocks, not a byte loop with a branch per byte: this runs for
    * every command the gateway sends (about 600 instructions less each). */

@@ -40,13 +40,29 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
   if (gw == NULL || c == NULL || model == NULL) return HYCOL_GW_ERR_ARGUMENT;
   const int32_t checked = hycol_gw_config_check(c, model->joint_count);
   if (checked != 0) return checked;
+  /* Every moteus motor's command laid out and filled once with the SAFE
+   * values before anything is written: a configuration its encoder refuses
+   * (a watchdog beyond the int16 register's ±32 s, say) is refused here, not
+   * at the first command. */
+  static const hycol_moteus_position_format kFormat = HYCOL_GW_MOTEUS_FORMAT;
+  const float watchdog_s = (float)c->reply_timeout_us * 4e-6f;
+  for (uint32_t m = 0; m < c->motor_count; ++m) {
+    const hycol_gw_motor* mo = &c->motors[m];
+    if (mo->protocol != HYCOL_GW_MOTEUS) continue;
+    const hycol_moteus_address addr = {c->moteus_source, mo->id, 0u};
+    const hycol_moteus_position_command hold = {__builtin_nanf(""), 0.0f, 0.0f, c->damping_fraction,
+                                                c->damping_fraction, watchdog_s};
+    hycol_moteus_position_layout trial;
+    if (hycol_moteus_prepare_position(&addr, &kFormat, true, &trial) != HYCOL_CAN_OK ||
+        hycol_moteus_fill_position(&trial, &hold) != HYCOL_CAN_OK)
+      return HYCOL_GW_ERR_CONFIG;
+  }
   memset(gw, 0, sizeof *gw);
   gw->config = c;
   gw->model = model;
   gw->state = HYCOL_GW_BOOT;
   hycol_data_f32_init(&gw->data);
   memset(gw->motor_by_id, 0xFF, sizeof gw->motor_by_id);
-  static const hycol_moteus_position_format kFormat = HYCOL_GW_MOTEUS_FORMAT;
   for (uint32_t m = 0; m < c->motor_count; ++m) {
     const hycol_gw_motor* mo = &c->motors[m];
     gw->bus_motor[mo->bus][gw->bus_motor_count[mo->bus]++] = (uint8_t)m;
@@ -65,10 +81,9 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
     k->kd_to_motor = mo->protocol == HYCOL_GW_MOTEUS ? TWO_PI / (g * g * mo->moteus_kd) : 1.0f / (g * g);
     if (mo->protocol != HYCOL_GW_MOTEUS) continue;
     const hycol_moteus_address addr = {c->moteus_source, mo->id, 0u};
-    if (hycol_moteus_prepare_position(&addr, &kFormat, true, &gw->moteus_command[m]) != HYCOL_CAN_OK)
-      return HYCOL_GW_ERR_CONFIG;
+    (void)hycol_moteus_prepare_position(&addr, &kFormat, true, &gw->moteus_command[m]); /* as the trial above */
   }
-  gw->moteus_watchdog_s = (float)c->reply_timeout_us * 4e-6f;
+  gw->moteus_watchdog_s = watchdog_s;
   return 0;
 }
 

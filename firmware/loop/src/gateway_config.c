@@ -45,6 +45,8 @@ int32_t hycol_gw_config_check(const hycol_gw_config* c, uint32_t joint_count) {
     joints_seen |= 1u << mo->joint;
     for (uint32_t k = 0; k < m; ++k)
       if (c->motors[k].bus == mo->bus && c->motors[k].id == mo->id) return HYCOL_GW_ERR_CONFIG;
+    /* The servo's watchdog, four reply timeouts, is an int16 of ms (±32.767 s). */
+    if (mo->protocol == HYCOL_GW_MOTEUS && c->reply_timeout_us > 8191750u) return HYCOL_GW_ERR_CONFIG;
   }
   return 0;
 }

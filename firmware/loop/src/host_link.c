@@ -159,6 +159,7 @@ void hycol_host_state_header(hycol_can_frame* out, uint32_t id, uint8_t first, u
   out->id = id;
   out->len = HYCOL_CAN_MAX_LEN;
   out->flags = (uint8_t)(HYCOL_CAN_FD | HYCOL_CAN_BRS | (id > 0x7FFu ? HYCOL_CAN_EXTENDED : 0u));
+  out->reserved[0] = out->reserved[1] = 0u;
   out->data[0] = first;
   out->data[1] = state;
   out->data[2] = count;

@@ -4,7 +4,9 @@
  * Conventions of every codec in hycol/can: C11, no heap, no recursion,
  * bounded loops; a function returns HYCOL_CAN_OK (0) or one of the negative
  * HYCOL_CAN_ERR_* codes below, and on an error leaves every output untouched
- * (a frame half-written by a failed encode is never sent by mistake). */
+ * (a frame half-written by a failed encode is never sent by mistake) — but
+ * for hycol_moteus_fill_position, which refills a prepared frame in place and
+ * says so. Encoders write every field of the frame, reserved included. */
 #ifndef HYCOL_CAN_FRAME_H
 #define HYCOL_CAN_FRAME_H
 
