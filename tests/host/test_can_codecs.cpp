@@ -881,4 +881,68 @@ TEST(CanFrame, EncodersClearTheReservedBytes) {
   EXPECT_EQ(layout.frame.reserved[0] | layout.frame.reserved[1], 0);
 }
 
+// The servo's side of a command (simulated drives, #8): the documented
+// command, and every command the gateway encodes decodes back to its values
+// within one count.
+TEST(CanMoteus, ServoDecodesTheDocumentedCommand) {
+  hycol_can_frame f = frame_of(from_hex("01000a07206000200150ff140400130d"), 0x8001);
+  f.flags = kFdBrsExt;
+  hycol_moteus_command c;
+  ASSERT_EQ(hycol_moteus_decode_command(&f, &c), HYCOL_CAN_OK);
+  EXPECT_EQ(c.destination, 1);
+  EXPECT_EQ(c.source, 0);
+  EXPECT_TRUE(c.reply_requested);
+  EXPECT_TRUE(c.query);
+  EXPECT_EQ(c.mode, HYCOL_MOTEUS_MODE_POSITION);
+  EXPECT_EQ(c.present, HYCOL_MOTEUS_CMD_HAS_MODE | HYCOL_MOTEUS_CMD_HAS_POSITION | HYCOL_MOTEUS_CMD_HAS_VELOCITY |
+                           HYCOL_MOTEUS_CMD_HAS_FEEDFORWARD);
+  EXPECT_FLOAT_EQ(c.position.position, 0.0096f);
+  EXPECT_FLOAT_EQ(c.position.velocity, 0.072f);
+  EXPECT_FLOAT_EQ(c.position.feedforward_torque, -1.76f);
+  // A stop: mode 0, no values.
+  ASSERT_EQ(hycol_moteus_encode_stop(&kHostToServo1, true, &f), HYCOL_CAN_OK);
+  ASSERT_EQ(hycol_moteus_decode_command(&f, &c), HYCOL_CAN_OK);
+  EXPECT_EQ(c.mode, HYCOL_MOTEUS_MODE_STOPPED);
+  EXPECT_EQ(c.present, static_cast<std::uint32_t>(HYCOL_MOTEUS_CMD_HAS_MODE));
+  // Refused: a reply subframe in a command, a truncated write; out untouched.
+  for (const char* hex : {"2404000a00", "01000a0a2000"}) {
+    hycol_can_frame bad = frame_of(from_hex(hex), 0x8001);
+    hycol_moteus_command before;
+    std::memset(&before, 0x3C, sizeof before);
+    hycol_moteus_command after = before;
+    EXPECT_NE(hycol_moteus_decode_command(&bad, &after), HYCOL_CAN_OK) << hex;
+    EXPECT_EQ(std::memcmp(&before, &after, sizeof before), 0) << hex;
+  }
+}
+
+TEST(CanMoteus, ServoDecodesWhatTheGatewayEncodes) {
+  const hycol_moteus_position_format fmt = {HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT16,
+                                            HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16};
+  std::uint32_t seed = 4242u;
+  auto uniform = [&seed](float lo, float hi) {
+    seed = seed * 1664525u + 1013904223u;
+    return lo + (hi - lo) * static_cast<float>(seed >> 8) / 16777216.0f;
+  };
+  for (int k = 0; k < 300; ++k) {
+    const hycol_moteus_position_command in{k % 7 == 0 ? kNan : uniform(-3, 3), uniform(-20, 20), uniform(-30, 30),
+                                           uniform(0, 1), uniform(0, 1), uniform(0, 30)};
+    hycol_can_frame f;
+    ASSERT_EQ(hycol_moteus_encode_position(&kHostToServo1, &in, &fmt, true, &f), HYCOL_CAN_OK);
+    hycol_moteus_command c;
+    ASSERT_EQ(hycol_moteus_decode_command(&f, &c), HYCOL_CAN_OK);
+    EXPECT_EQ(c.present, 0x7Fu);
+    EXPECT_TRUE(c.query);
+    if (std::isnan(in.position)) {
+      EXPECT_TRUE(std::isnan(c.position.position));
+    } else {
+      EXPECT_NEAR(c.position.position, in.position, 0.5e-5f + 1e-6f);
+    }
+    EXPECT_NEAR(c.position.velocity, in.velocity, 0.5e-5f + 1e-5f);
+    EXPECT_NEAR(c.position.feedforward_torque, in.feedforward_torque, 0.005f + 1e-5f);
+    EXPECT_NEAR(c.position.kp_scale, in.kp_scale, 0.5f / 32767.0f + 1e-6f);
+    EXPECT_NEAR(c.position.kd_scale, in.kd_scale, 0.5f / 32767.0f + 1e-6f);
+    EXPECT_NEAR(c.position.watchdog_timeout, in.watchdog_timeout, 0.0005f + 1e-5f);
+  }
+}
+
 }  // namespace

@@ -501,3 +501,93 @@ int32_t hycol_moteus_encode_reply(const hycol_moteus_address* addr, const hycol_
   put(&w, (uint32_t)reply->fault);
   return finish(&w, addr, false, out);
 }
+
+/* ---- the servo's side: commands ------------------------------------------ */
+
+/* A written register's value into the command; registers a servo's position
+ * mode does not need are skipped. */
+static int32_t store_command(hycol_moteus_command* out, uint32_t reg, hycol_moteus_res res, uint32_t raw) {
+  float* real = 0;
+  kind k = kInteger;
+  uint32_t bit = 0u;
+  switch (reg) {
+    case HYCOL_MOTEUS_REG_MODE: bit = HYCOL_MOTEUS_CMD_HAS_MODE; break;
+    case HYCOL_MOTEUS_REG_CMD_POSITION: k = kPosition; real = &out->position.position; bit = HYCOL_MOTEUS_CMD_HAS_POSITION; break;
+    case HYCOL_MOTEUS_REG_CMD_VELOCITY: k = kVelocity; real = &out->position.velocity; bit = HYCOL_MOTEUS_CMD_HAS_VELOCITY; break;
+    case HYCOL_MOTEUS_REG_CMD_FF_TORQUE:
+      k = kTorque;
+      real = &out->position.feedforward_torque;
+      bit = HYCOL_MOTEUS_CMD_HAS_FEEDFORWARD;
+      break;
+    case HYCOL_MOTEUS_REG_CMD_KP_SCALE: k = kScale; real = &out->position.kp_scale; bit = HYCOL_MOTEUS_CMD_HAS_KP_SCALE; break;
+    case HYCOL_MOTEUS_REG_CMD_KD_SCALE: k = kScale; real = &out->position.kd_scale; bit = HYCOL_MOTEUS_CMD_HAS_KD_SCALE; break;
+    case HYCOL_MOTEUS_REG_CMD_WATCHDOG: k = kTime; real = &out->position.watchdog_timeout; bit = HYCOL_MOTEUS_CMD_HAS_WATCHDOG; break;
+    default: return HYCOL_CAN_OK;
+  }
+  if (res == HYCOL_MOTEUS_F32) {
+    const float f = bits_float(raw);
+    if (real == 0) {
+      if (!(f > -2147483648.0f && f < 2147483648.0f)) return HYCOL_CAN_ERR_MALFORMED;
+      out->mode = (int32_t)f;
+    } else {
+      *real = f;
+    }
+  } else {
+    const uint32_t r = (uint32_t)res;
+    const int32_t count = signed_count(raw, r);
+    const bool nan = count == -kIntMax[r] - 1;
+    if (real == 0) {
+      if (nan) return HYCOL_CAN_ERR_MALFORMED;
+      out->mode = count;
+    } else {
+      *real = nan ? bits_float(0x7FC00000u) : (float)count / kCountsPerUnit[k][r];
+    }
+  }
+  out->present |= bit;
+  return HYCOL_CAN_OK;
+}
+
+int32_t hycol_moteus_decode_command(const hycol_can_frame* frame, hycol_moteus_command* out) {
+  if (frame == 0 || out == 0) return HYCOL_CAN_ERR_ARGUMENT;
+  if (frame->len == 0u || !hycol_can_fd_len_ok(frame->len)) return HYCOL_CAN_ERR_LENGTH;
+  hycol_moteus_command c;
+  memset(&c, 0, sizeof c);
+  c.destination = (uint8_t)(frame->id & 0x7Fu);
+  c.source = (uint8_t)((frame->id >> 8) & 0x7Fu);
+  c.reply_requested = (frame->id & 0x8000u) != 0u;
+  c.can_prefix = (uint16_t)((frame->id >> 16) & 0x1FFFu);
+  reader rd = {frame->data, frame->len, 0u};
+  /* Every pass consumes at least one byte: at most len passes. */
+  for (uint32_t pass = 0; pass < HYCOL_CAN_MAX_LEN && rd.pos < rd.len; ++pass) {
+    const uint32_t type = rd.data[rd.pos++];
+    if (type == kNop) continue;
+    const uint32_t kind_bits = type & 0xF0u;
+    if (kind_bits != kWrite && kind_bits != kRead) return HYCOL_CAN_ERR_MALFORMED;
+    const hycol_moteus_res res = (hycol_moteus_res)((type >> 2) & 3u);
+    uint32_t count = type & 3u;
+    int32_t rc;
+    if (count == 0u) {
+      rc = get_varuint(&rd, &count);
+      if (rc != HYCOL_CAN_OK) return rc;
+      if (count == 0u) return HYCOL_CAN_ERR_MALFORMED;
+    }
+    uint32_t reg;
+    rc = get_varuint(&rd, &reg);
+    if (rc != HYCOL_CAN_OK) return rc;
+    if (reg > 0xFFFFFFFFu - count) return HYCOL_CAN_ERR_MALFORMED; /* register numbers would wrap */
+    if (kind_bits == kRead) {
+      c.query = true; /* a read carries no values */
+      continue;
+    }
+    const uint32_t width = kWidth[(uint32_t)res];
+    if (count > (rd.len - rd.pos) / width) return HYCOL_CAN_ERR_TRUNCATED;
+    for (uint32_t i = 0; i < count; ++i) {
+      uint32_t raw = 0u;
+      for (uint32_t b = 0; b < width; ++b) raw |= (uint32_t)rd.data[rd.pos++] << (8u * b);
+      rc = store_command(&c, reg + i, res, raw);
+      if (rc != HYCOL_CAN_OK) return rc;
+    }
+  }
+  *out = c;
+  return HYCOL_CAN_OK;
+}

@@ -181,6 +181,38 @@ int32_t hycol_moteus_decode_reply(const hycol_can_frame* frame, hycol_moteus_rep
 int32_t hycol_moteus_encode_reply(const hycol_moteus_address* addr, const hycol_moteus_reply* reply,
                                   hycol_can_frame* out);
 
+enum {
+  HYCOL_MOTEUS_CMD_HAS_MODE = 1u << 0,
+  HYCOL_MOTEUS_CMD_HAS_POSITION = 1u << 1,
+  HYCOL_MOTEUS_CMD_HAS_VELOCITY = 1u << 2,
+  HYCOL_MOTEUS_CMD_HAS_FEEDFORWARD = 1u << 3,
+  HYCOL_MOTEUS_CMD_HAS_KP_SCALE = 1u << 4,
+  HYCOL_MOTEUS_CMD_HAS_KD_SCALE = 1u << 5,
+  HYCOL_MOTEUS_CMD_HAS_WATCHDOG = 1u << 6
+};
+
+/* What a command frame asks of a servo (the servo's side, for simulated
+ * drives): the registers written, with the HYCOL_MOTEUS_CMD_HAS_* bit of each
+ * (fields without it are 0; a float register sent as the NaN integer reads
+ * as NaN: the position's "hold"), whether it reads any register (query), and
+ * whether the id asks for a reply. */
+typedef struct {
+  uint8_t source;      /* id bits 8..14: the host */
+  uint8_t destination; /* id bits 0..7: the servo */
+  uint16_t can_prefix;
+  bool reply_requested; /* id bit 15 */
+  bool query;           /* a read subframe */
+  uint32_t present;     /* HYCOL_MOTEUS_CMD_HAS_* */
+  int32_t mode;
+  hycol_moteus_position_command position; /* rev, rev/s, N*m, scales, s */
+} hycol_moteus_command;
+
+/* Walks every subframe: write subframes of any resolution set the registers
+ * above (others skipped), read subframes set query, NOPs skipped; any other
+ * type gives HYCOL_CAN_ERR_MALFORMED, a subframe cut by the frame end
+ * HYCOL_CAN_ERR_TRUNCATED. *out is untouched on error. */
+int32_t hycol_moteus_decode_command(const hycol_can_frame* frame, hycol_moteus_command* out);
+
 #ifdef __cplusplus
 }
 #endif
