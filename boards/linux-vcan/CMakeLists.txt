@@ -30,3 +30,10 @@ target_include_directories(hycol-softboard PRIVATE "${CMAKE_CURRENT_BINARY_DIR}"
 target_link_libraries(hycol-softboard PRIVATE hycol_board_socketcan ${softboard_targets})
 set_target_properties(hycol-softboard PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(hycol-softboard PRIVATE -Wall -Wextra -Wconversion -Werror)
+
+# hycol-motorsim's drivers (#8): MIT and moteus drives around the codecs,
+# physics-free (motorsim/driver.hpp); host-tested in test_motorsim.
+add_library(hycol_motorsim_drivers STATIC motorsim/driver.cpp)
+target_include_directories(hycol_motorsim_drivers PUBLIC motorsim)
+target_link_libraries(hycol_motorsim_drivers PUBLIC hycol_fw_loop PRIVATE hycol_warnings)
+target_compile_features(hycol_motorsim_drivers PUBLIC cxx_std_17)

@@ -73,6 +73,11 @@ if(TARGET hycol_board_socketcan)
   hycol_add_test(test_socketcan loop test_socketcan.cpp)
   target_link_libraries(test_socketcan PRIVATE hycol_board_socketcan)
 endif()
+# hycol-motorsim's drives against the real gateway (boards/linux-vcan/motorsim).
+if(TARGET hycol_motorsim_drivers)
+  hycol_add_test(test_motorsim loop test_motorsim.cpp)
+  target_link_libraries(test_motorsim PRIVATE hycol_motorsim_drivers hycol_gateway_hookquad hycol_gateway_solo12)
+endif()
 # `hycol validate` (#9): the in-memory firmware model against the compiled one,
 # and the validation's counts.
 hycol_add_test(test_validate validate test_validate.cpp)
