@@ -25,9 +25,13 @@ target_link_libraries(hycol_board_socketcan PUBLIC hycol_fw_loop)
 set_target_properties(hycol_board_socketcan PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(hycol_board_socketcan PRIVATE -Wall -Wextra -Wconversion -Werror)
 
-add_executable(hycol-softboard src/softboard.c "${CMAKE_CURRENT_BINARY_DIR}/softboard_models.c")
-target_include_directories(hycol-softboard PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(hycol-softboard PRIVATE hycol_board_socketcan ${softboard_targets})
+# The registry of the generated robots with a gateway configuration.
+add_library(hycol_softboard_models STATIC "${CMAKE_CURRENT_BINARY_DIR}/softboard_models.c")
+target_include_directories(hycol_softboard_models PUBLIC "${CMAKE_CURRENT_BINARY_DIR}")
+target_link_libraries(hycol_softboard_models PUBLIC ${softboard_targets})
+
+add_executable(hycol-softboard src/softboard.c)
+target_link_libraries(hycol-softboard PRIVATE hycol_board_socketcan hycol_softboard_models)
 set_target_properties(hycol-softboard PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(hycol-softboard PRIVATE -Wall -Wextra -Wconversion -Werror)
 
@@ -37,3 +41,10 @@ add_library(hycol_motorsim_drivers STATIC motorsim/driver.cpp)
 target_include_directories(hycol_motorsim_drivers PUBLIC motorsim)
 target_link_libraries(hycol_motorsim_drivers PUBLIC hycol_fw_loop PRIVATE hycol_warnings)
 target_compile_features(hycol_motorsim_drivers PUBLIC cxx_std_17)
+
+# hycol-motorsim: the drives on SocketCAN and the robot's dynamics on MuJoCo
+# (libmujoco-dev), the simulated clock of the soft-board.
+find_package(mujoco REQUIRED)
+add_executable(hycol-motorsim motorsim/main.cpp)
+target_link_libraries(hycol-motorsim PRIVATE hycol_motorsim_drivers hycol_board_socketcan hycol_softboard_models
+  mujoco::mujoco hycol_warnings)

@@ -18,3 +18,15 @@ foreach(robot hookquad solo12)
       "${CMAKE_CURRENT_BINARY_DIR}/softboard-smoke-${robot}")
   set_tests_properties(e2e.softboard.smoke.${robot} PROPERTIES LABELS e2e TIMEOUT 300)
 endforeach()
+
+# The soft-board with the simulated drives and MuJoCo (hycol-motorsim), on
+# the bundled robot (its URDF has primitives only: MuJoCo reads it as it is;
+# Solo-12's meshes need the URDF's <mujoco> element, #8's next step).
+if(TARGET hycol-motorsim AND TARGET hycol_gateway_hookquad)
+  add_test(NAME e2e.motorsim.drives.hookquad
+    COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --
+      "${CMAKE_CURRENT_SOURCE_DIR}/motorsim_drives.sh" $<TARGET_FILE:hycol-softboard> $<TARGET_FILE:hycol-motorsim>
+      hookquad "${PROJECT_SOURCE_DIR}/host/robots/hookquad/hookquad.urdf" "${CMAKE_CURRENT_BINARY_DIR}/motorsim-drives-hookquad")
+  set_tests_properties(e2e.motorsim.drives.hookquad PROPERTIES LABELS e2e TIMEOUT 300)
+endif()
+

@@ -1,0 +1,180 @@
+// hycol-motorsim: the motor drivers and the robot they move, on SocketCAN
+// (#8, docs/softboard.md). The drives (driver.hpp) answer the gateway's
+// commands on its motor buses; the robot's rigid-body dynamics are MuJoCo's,
+// base fixed, stepped every tick of simulated time. The simulator owns the
+// clock: each tick it releases the soft-board (a line with the time in µs on
+// --clock-out, then waits for its --ack line), then serves the frames the
+// soft-board sent, then steps the physics.
+//
+//   hycol-motorsim --model NAME --urdf FILE --bus BUS=IFACE... --clock-out FD --ack-in FD
+//                  [--ticks N] [--csv FILE]
+//
+// Exit 0 after N ticks, 2 for bad arguments or input (one line naming it),
+// 1 when the soft-board stops acknowledging.
+#include <mujoco/mujoco.h>
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "driver.hpp"
+
+extern "C" {
+#include "linux_vcan/socketcan.h"
+#include "softboard_models.h"
+}
+
+namespace {
+
+using hycol::motorsim::SimulatedDriver;
+
+int fail(const std::string& why) {
+  std::fprintf(stderr, "hycol-motorsim: %s\n", why.c_str());
+  return 2;
+}
+
+const char* mode_name(SimulatedDriver::Mode m) {
+  switch (m) {
+    case SimulatedDriver::Mode::Off: return "off";
+    case SimulatedDriver::Mode::Active: return "active";
+    case SimulatedDriver::Mode::Stopped: return "stopped";
+    case SimulatedDriver::Mode::TimedOut: return "timed-out";
+  }
+  return "?";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string model_name, urdf, csv_path;
+  std::vector<std::string> bus_args;
+  long clock_fd = -1, ack_fd = -1;
+  unsigned long long max_ticks = 10000;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+    if (v == nullptr) return fail("'" + a + "' needs a value");
+    if (a == "--model") model_name = v;
+    else if (a == "--urdf") urdf = v;
+    else if (a == "--bus") bus_args.push_back(v);
+    else if (a == "--clock-out") clock_fd = std::strtol(v, nullptr, 10);
+    else if (a == "--ack-in") ack_fd = std::strtol(v, nullptr, 10);
+    else if (a == "--ticks") max_ticks = std::strtoull(v, nullptr, 10);
+    else if (a == "--csv") csv_path = v;
+    else return fail("unknown argument '" + a + "'");
+    ++i;
+  }
+  const softboard_model* sm = nullptr;
+  for (std::size_t k = 0; k < softboard_model_count; ++k)
+    if (model_name == softboard_models[k].name) sm = &softboard_models[k];
+  if (sm == nullptr) return fail("--model: no generated gateway configuration '" + model_name + "'");
+  if (urdf.empty() || clock_fd < 0 || ack_fd < 0 || max_ticks == 0)
+    return fail("--urdf, --clock-out, --ack-in and a positive --ticks are required");
+  const hycol_gw_config& config = *sm->config;
+  const hycol_model_f32& fw = *sm->model;
+
+  // MuJoCo reads the URDF; the root stays fixed (no free joint), as in the
+  // paper's experiments.
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(urdf.c_str(), nullptr, error, sizeof error);
+  if (m == nullptr) return fail(urdf + ": MuJoCo cannot load it: " + error);
+  m->opt.timestep = config.tick_us * 1e-6;
+  mjData* d = mj_makeData(m);
+  std::vector<int> qpos(config.motor_count), dof(config.motor_count);
+  for (std::uint32_t j = 0; j < config.motor_count; ++j) {
+    const int id = mj_name2id(m, mjOBJ_JOINT, fw.joint_names[j]);
+    if (id < 0) return fail(urdf + ": no joint '" + std::string(fw.joint_names[j]) + "' (the model's joint " +
+                            std::to_string(j) + ")");
+    qpos[j] = m->jnt_qposadr[id];
+    dof[j] = m->jnt_dofadr[id];
+  }
+
+  std::vector<socketcan_bus> buses(config.bus_count);
+  for (std::uint32_t b = 0; b < config.bus_count; ++b) {
+    buses[b].fd = -1;
+    if (b == config.host_bus) continue;
+    const std::string name = config.buses[b].name;
+    std::string iface;
+    for (const std::string& arg : bus_args)
+      if (arg.rfind(name + "=", 0) == 0) iface = arg.substr(name.size() + 1);
+    if (iface.empty()) return fail("--bus: the motor bus '" + name + "' has no interface (give --bus " + name + "=IFACE)");
+    if (socketcan_open(&buses[b], iface.c_str()) != 0) return fail("--bus " + name + "=" + iface + ": cannot open it");
+  }
+  std::vector<SimulatedDriver> drivers;
+  for (std::uint32_t k = 0; k < config.motor_count; ++k)
+    drivers.emplace_back(config.motors[k], config.moteus_source, config.reply_timeout_us);
+
+  FILE* clock_out = fdopen(static_cast<int>(clock_fd), "w");
+  FILE* ack_in = fdopen(static_cast<int>(ack_fd), "r");
+  if (clock_out == nullptr || ack_in == nullptr) return fail("--clock-out/--ack-in: not open file descriptors");
+  FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
+  if (!csv_path.empty() && csv == nullptr) return fail(csv_path + ": cannot write");
+  if (csv != nullptr) {
+    std::fprintf(csv, "t_us");
+    for (std::uint32_t j = 0; j < config.motor_count; ++j) std::fprintf(csv, ",q_%s", fw.joint_names[j]);
+    for (std::uint32_t j = 0; j < config.motor_count; ++j) std::fprintf(csv, ",tau_%s", fw.joint_names[j]);
+    std::fprintf(csv, "\n");
+  }
+
+  std::uint64_t now = 0, replies = 0, commands = 0;
+  std::vector<double> tau(config.motor_count, 0.0);
+  char line[128];
+  for (unsigned long long tick = 0; tick < max_ticks; ++tick, now += config.tick_us) {
+    // 1. The soft-board's tick at `now`: it reads the replies of the last
+    // tick and sends its commands.
+    std::fprintf(clock_out, "%" PRIu64 "\n", now);
+    std::fflush(clock_out);
+    if (std::fgets(line, sizeof line, ack_in) == nullptr) {
+      std::fprintf(stderr, "hycol-motorsim: the soft-board stopped acknowledging at tick %llu\n", tick + 1);
+      return 1;
+    }
+    // 2. The drives answer what it sent.
+    for (std::uint32_t b = 0; b < config.bus_count; ++b) {
+      if (b == config.host_bus) continue;
+      hycol_can_frame f;
+      for (int k = 0; k < 64 && socketcan_receive(&buses[b], &f) == 1; ++k) {
+        for (SimulatedDriver& drv : drivers) {
+          if (drv.motor().bus != b) continue;
+          const int j = drv.motor().joint;
+          hycol_can_frame reply;
+          bool has = false;
+          if (drv.receive(f, now, d->qpos[qpos[j]], d->qvel[dof[j]], &reply, &has)) {
+            ++commands;
+            if (has && socketcan_send(&buses[b], &reply) == 0) ++replies;
+          }
+        }
+      }
+    }
+    // 3. 100 µs of physics under the drives' torques.
+    for (SimulatedDriver& drv : drivers) {
+      const int j = drv.motor().joint;
+      tau[j] = drv.joint_torque(now, d->qpos[qpos[j]], d->qvel[dof[j]]);
+      d->qfrc_applied[dof[j]] = tau[j];
+    }
+    mj_step(m, d);
+    if (csv != nullptr && tick % 10 == 0) {
+      std::fprintf(csv, "%" PRIu64, now);
+      for (std::uint32_t j = 0; j < config.motor_count; ++j) std::fprintf(csv, ",%.6f", d->qpos[qpos[j]]);
+      for (std::uint32_t j = 0; j < config.motor_count; ++j) std::fprintf(csv, ",%.6f", tau[j]);
+      std::fprintf(csv, "\n");
+    }
+  }
+  std::fclose(clock_out);  // the soft-board's clock ends: it stops
+  std::printf("motorsim %s: %llu ticks, %" PRIu64 " commands served, %" PRIu64 " replies\n", sm->name, max_ticks,
+              commands, replies);
+  for (std::uint32_t k = 0; k < drivers.size(); ++k) {
+    const int j = drivers[k].motor().joint;
+    std::printf("motor %u (%s, bus %s id %u): %s, %u commands, q %.4f rad, v %.4f rad/s\n", k, fw.joint_names[j],
+                config.buses[drivers[k].motor().bus].name, drivers[k].motor().id, mode_name(drivers[k].mode()),
+                drivers[k].commands(), d->qpos[qpos[j]], d->qvel[dof[j]]);
+  }
+  if (csv != nullptr) std::fclose(csv);
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  for (socketcan_bus& b : buses) socketcan_close(&b);
+  return 0;
+}
