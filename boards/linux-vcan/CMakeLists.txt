@@ -48,3 +48,10 @@ find_package(mujoco REQUIRED)
 add_executable(hycol-motorsim motorsim/main.cpp)
 target_link_libraries(hycol-motorsim PRIVATE hycol_motorsim_drivers hycol_board_socketcan hycol_softboard_models
   mujoco::mujoco hycol_warnings)
+
+# hycol-pilot: the high-level controller on the host link, following a
+# scenario's waypoints on the simulated clock.
+add_executable(hycol-pilot pilot/main.cpp)
+target_link_libraries(hycol-pilot PRIVATE hycol_board_socketcan hycol_softboard_models yaml-cpp hycol_warnings)
+target_compile_features(hycol-pilot PRIVATE cxx_std_17)
+

@@ -30,3 +30,17 @@ if(TARGET hycol-motorsim AND TARGET hycol_gateway_hookquad)
   set_tests_properties(e2e.motorsim.drives.hookquad PROPERTIES LABELS e2e TIMEOUT 300)
 endif()
 
+# The whole world: hycol-motorsim, hycol-softboard, hycol-pilot on the
+# bundled robot's stand scenario (0.8 s). The tolerance: the joints end
+# 0.019 rad from their targets at most (gravity against kp 3 N·m/rad;
+# deterministic on the simulated clock), 0.03 allowed.
+if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
+  add_test(NAME e2e.pilot.stand.hookquad
+    COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --
+      "${CMAKE_CURRENT_SOURCE_DIR}/pilot_tracks.sh" "$<TARGET_FILE_DIR:hycol-softboard>" hookquad
+      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/hookquad.urdf"
+      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/scenarios/stand.yaml" 8000 0.03
+      "${CMAKE_CURRENT_BINARY_DIR}/pilot-stand-hookquad")
+  set_tests_properties(e2e.pilot.stand.hookquad PROPERTIES LABELS e2e TIMEOUT 300)
+endif()
+

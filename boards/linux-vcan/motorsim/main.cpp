@@ -4,9 +4,10 @@
 // base fixed, stepped every tick of simulated time. The simulator owns the
 // clock: each tick it releases the soft-board (a line with the time in µs on
 // --clock-out, then waits for its --ack line), then serves the frames the
-// soft-board sent, then steps the physics.
+// soft-board sent, then steps the physics. Several --clock-out/--ack-in
+// pairs are released in the order given (the pilot, then the soft-board).
 //
-//   hycol-motorsim --model NAME --urdf FILE --bus BUS=IFACE... --clock-out FD --ack-in FD
+//   hycol-motorsim --model NAME --urdf FILE --bus BUS=IFACE... (--clock-out FD --ack-in FD)...
 //                  [--ticks N] [--csv FILE]
 //
 // Exit 0 after N ticks, 2 for bad arguments or input (one line naming it),
@@ -52,7 +53,7 @@ const char* mode_name(SimulatedDriver::Mode m) {
 int main(int argc, char** argv) {
   std::string model_name, urdf, csv_path;
   std::vector<std::string> bus_args;
-  long clock_fd = -1, ack_fd = -1;
+  std::vector<long> clock_fds, ack_fds;  // released in the order given: the pilot, then the soft-board
   unsigned long long max_ticks = 10000;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -61,8 +62,8 @@ int main(int argc, char** argv) {
     if (a == "--model") model_name = v;
     else if (a == "--urdf") urdf = v;
     else if (a == "--bus") bus_args.push_back(v);
-    else if (a == "--clock-out") clock_fd = std::strtol(v, nullptr, 10);
-    else if (a == "--ack-in") ack_fd = std::strtol(v, nullptr, 10);
+    else if (a == "--clock-out") clock_fds.push_back(std::strtol(v, nullptr, 10));
+    else if (a == "--ack-in") ack_fds.push_back(std::strtol(v, nullptr, 10));
     else if (a == "--ticks") max_ticks = std::strtoull(v, nullptr, 10);
     else if (a == "--csv") csv_path = v;
     else return fail("unknown argument '" + a + "'");
@@ -72,8 +73,8 @@ int main(int argc, char** argv) {
   for (std::size_t k = 0; k < softboard_model_count; ++k)
     if (model_name == softboard_models[k].name) sm = &softboard_models[k];
   if (sm == nullptr) return fail("--model: no generated gateway configuration '" + model_name + "'");
-  if (urdf.empty() || clock_fd < 0 || ack_fd < 0 || max_ticks == 0)
-    return fail("--urdf, --clock-out, --ack-in and a positive --ticks are required");
+  if (urdf.empty() || clock_fds.empty() || clock_fds.size() != ack_fds.size() || max_ticks == 0)
+    return fail("--urdf, --clock-out and --ack-in (in pairs) and a positive --ticks are required");
   const hycol_gw_config& config = *sm->config;
   const hycol_model_f32& fw = *sm->model;
 
@@ -108,9 +109,13 @@ int main(int argc, char** argv) {
   for (std::uint32_t k = 0; k < config.motor_count; ++k)
     drivers.emplace_back(config.motors[k], config.moteus_source, config.reply_timeout_us);
 
-  FILE* clock_out = fdopen(static_cast<int>(clock_fd), "w");
-  FILE* ack_in = fdopen(static_cast<int>(ack_fd), "r");
-  if (clock_out == nullptr || ack_in == nullptr) return fail("--clock-out/--ack-in: not open file descriptors");
+  std::vector<FILE*> clock_out, ack_in;
+  for (std::size_t k = 0; k < clock_fds.size(); ++k) {
+    clock_out.push_back(fdopen(static_cast<int>(clock_fds[k]), "w"));
+    ack_in.push_back(fdopen(static_cast<int>(ack_fds[k]), "r"));
+    if (clock_out.back() == nullptr || ack_in.back() == nullptr)
+      return fail("--clock-out/--ack-in: not open file descriptors");
+  }
   FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
   if (!csv_path.empty() && csv == nullptr) return fail(csv_path + ": cannot write");
   if (csv != nullptr) {
@@ -126,11 +131,14 @@ int main(int argc, char** argv) {
   for (unsigned long long tick = 0; tick < max_ticks; ++tick, now += config.tick_us) {
     // 1. The soft-board's tick at `now`: it reads the replies of the last
     // tick and sends its commands.
-    std::fprintf(clock_out, "%" PRIu64 "\n", now);
-    std::fflush(clock_out);
-    if (std::fgets(line, sizeof line, ack_in) == nullptr) {
-      std::fprintf(stderr, "hycol-motorsim: the soft-board stopped acknowledging at tick %llu\n", tick + 1);
-      return 1;
+    for (std::size_t k = 0; k < clock_out.size(); ++k) {
+      std::fprintf(clock_out[k], "%" PRIu64 "\n", now);
+      std::fflush(clock_out[k]);
+      if (std::fgets(line, sizeof line, ack_in[k]) == nullptr) {
+        std::fprintf(stderr, "hycol-motorsim: clock participant %zu stopped acknowledging at tick %llu\n", k + 1,
+                     tick + 1);
+        return 1;
+      }
     }
     // 2. The drives answer what it sent.
     for (std::uint32_t b = 0; b < config.bus_count; ++b) {
@@ -163,7 +171,7 @@ int main(int argc, char** argv) {
       std::fprintf(csv, "\n");
     }
   }
-  std::fclose(clock_out);  // the soft-board's clock ends: it stops
+  for (FILE* f : clock_out) std::fclose(f);  // the clock ends: the others stop
   std::printf("motorsim %s: %llu ticks, %" PRIu64 " commands served, %" PRIu64 " replies\n", sm->name, max_ticks,
               commands, replies);
   for (std::uint32_t k = 0; k < drivers.size(); ++k) {
