@@ -1,6 +1,10 @@
 #include "hycol/validation.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
 #include <atomic>
 #include <mutex>
 
@@ -156,6 +160,92 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
   result.lost_range_pct = pct(result.flagged_free, result.free);
   for (PairValidation& p : result.pairs) p.lost_range_pct = pct(p.flagged_free, p.free);
   return result;
+}
+
+TrajectoryResult check_trajectory(const Robot& robot, const SafetyModelDescription& d,
+                                  const std::vector<std::vector<double>>& rows) {
+  const Model& model = robot.model;
+  const FirmwareModel fw(d, FirmwarePath::Float);
+  const std::vector<Body> bodies = collision_bodies(model);
+  const std::vector<std::string>& names = fw.pair_names();
+  std::vector<PairBodies> pair_bodies;
+  for (const std::string& name : names) {
+    const std::size_t bar = name.find('|');
+    pair_bodies.push_back({body_named(model, bodies, name.substr(0, bar), name),
+                           body_named(model, bodies, name.substr(bar + 1), name)});
+  }
+  TrajectoryResult result;
+  result.pairs.resize(names.size());
+  for (std::size_t p = 0; p < names.size(); ++p) {
+    result.pairs[p].name = names[p];
+    result.pairs[p].min_mesh_distance = result.pairs[p].min_model_distance = std::numeric_limits<double>::infinity();
+  }
+  const CollisionModel cmodel(model);
+  CollisionData cdata(cmodel);
+  Data data(model);
+  FirmwareModel::Scratch scratch(fw);
+  std::vector<double> distance(names.size());
+  Eigen::VectorXd q(model.nq());
+  for (const std::vector<double>& row : rows) {
+    for (int i = 0; i < model.nq(); ++i) q[i] = row[static_cast<std::size_t>(i)];
+    fw.distances(row.data(), scratch, distance.data());
+    forward_kinematics(model, data, q);
+    cdata.update(data);
+    bool any = false;
+    for (std::size_t p = 0; p < names.size(); ++p) {
+      const Body& A = bodies[static_cast<std::size_t>(pair_bodies[p].a)];
+      const Body& B = bodies[static_cast<std::size_t>(pair_bodies[p].b)];
+      TrajectoryPair& tp = result.pairs[p];
+      const bool hit = collide_elements(cdata, A.elements, B.elements);
+      const double mesh = hit ? 0.0 : std::max(0.0, distance_elements(cdata, A.elements, B.elements).distance);
+      if (hit && tp.collisions++ == 0) tp.first_collision_row = result.rows;
+      any = any || hit;
+      tp.min_mesh_distance = std::min(tp.min_mesh_distance, mesh);
+      tp.min_model_distance = std::min(tp.min_model_distance, distance[p]);
+    }
+    result.colliding_rows += any;
+    ++result.rows;
+  }
+  return result;
+}
+
+std::vector<std::vector<double>> read_trajectory_csv(const std::string& path, const std::vector<std::string>& joints) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path + ": empty (expected a header naming q_<joint> columns)");
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) header.push_back(cell);
+  }
+  std::vector<std::size_t> column;
+  for (const std::string& j : joints) {
+    const auto it = std::find(header.begin(), header.end(), "q_" + j);
+    if (it == header.end()) throw InputError(path + ":1: no column q_" + j);
+    column.push_back(static_cast<std::size_t>(it - header.begin()));
+  }
+  std::vector<std::vector<double>> rows;
+  for (std::size_t number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    std::vector<double> q;
+    for (std::size_t k = 0; k < column.size(); ++k) {
+      const std::size_t c = column[k];
+      char* end = nullptr;
+      const double v = c < cells.size() ? std::strtod(cells[c].c_str(), &end) : 0.0;
+      if (c >= cells.size() || end == cells[c].c_str() || !std::isfinite(v))
+        throw InputError(path + ":" + std::to_string(number) + ": column q_" + joints[k] + " is not a number");
+      q.push_back(v);
+    }
+    rows.push_back(q);
+  }
+  if (rows.empty()) throw InputError(path + ": no rows");
+  return rows;
 }
 
 }  // namespace hycol

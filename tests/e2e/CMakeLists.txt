@@ -44,3 +44,17 @@ if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
   set_tests_properties(e2e.pilot.stand.hookquad PROPERTIES LABELS e2e TIMEOUT 300)
 endif()
 
+# The bundled robot's crossing legs (host/robots/hookquad/scenarios/
+# crossing_legs.yaml, 1.5 s): a mesh collision without the safety layer, none
+# with it (#8's goal, the paper's leg-to-leg experiment).
+if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
+  add_test(NAME e2e.scenario.crossing_legs.hookquad
+    COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --
+      "${CMAKE_CURRENT_SOURCE_DIR}/scenario_collision.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
+      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/robot.yaml" hookquad
+      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/hookquad.urdf"
+      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/scenarios/crossing_legs.yaml" 15000
+      "${CMAKE_CURRENT_BINARY_DIR}/scenario-crossing-legs-hookquad")
+  set_tests_properties(e2e.scenario.crossing_legs.hookquad PROPERTIES LABELS e2e TIMEOUT 600)
+endif()
+

@@ -2,7 +2,7 @@
  * the simulated board of docs/softboard.md.
  *
  *   hycol-softboard --model NAME --bus BUS=IFACE... [--clock real|FD] [--ticks N]
- *                   [--ack FD] [--fifo PRIORITY] [--quiet]
+ *                   [--ack FD] [--fifo PRIORITY] [--safety on|off] [--quiet]
  *
  * --model   a generated robot with a gateway configuration (generated/NAME)
  * --bus     every bus of its configuration (can0, can1, host, ...) on a
@@ -15,6 +15,8 @@
  *           FD after each tick (the simulator waits for it)
  * --ticks   stop after N ticks (default: until SIGINT/SIGTERM or the clock ends)
  * --fifo    SCHED_FIFO at PRIORITY and mlockall (root)
+ * --safety  off: relay without the safety torque, for the comparison runs
+ *           (the collision the layer prevents; the default is on)
  *
  * Exit: 0 after a clean run, 2 for bad arguments or an interface that cannot
  * be opened (one line naming it), 1 when the gateway refuses its
@@ -76,7 +78,7 @@ static int usage(const char* why) {
   fprintf(stderr, "hycol-softboard: %s\n", why);
   fprintf(stderr,
           "usage: hycol-softboard --model NAME --bus BUS=IFACE... [--clock real|FD] [--ticks N] [--ack FD] "
-          "[--fifo PRIORITY] [--quiet]\nmodels:");
+          "[--fifo PRIORITY] [--safety on|off] [--quiet]\nmodels:");
   for (size_t i = 0; i < softboard_model_count; ++i) fprintf(stderr, " %s", softboard_models[i].name);
   fprintf(stderr, "\n");
   return 2;
@@ -118,7 +120,7 @@ int main(int argc, char** argv) {
   size_t bus_args = 0;
   const char* clock_arg = "real";
   uint64_t max_ticks = 0, ack_fd = 0, fifo = 0;
-  bool ack = false, quiet = false;
+  bool ack = false, quiet = false, safety = true;
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -141,6 +143,10 @@ int main(int argc, char** argv) {
       ++i;
     } else if (strcmp(a, "--fifo") == 0 && v) {
       if (!parse_u64(v, &fifo) || fifo < 1 || fifo > 99) return usage("--fifo: a priority 1..99");
+      ++i;
+    } else if (strcmp(a, "--safety") == 0 && v) {
+      if (strcmp(v, "on") != 0 && strcmp(v, "off") != 0) return usage("--safety: on or off");
+      safety = strcmp(v, "on") == 0;
       ++i;
     } else if (strcmp(a, "--quiet") == 0) {
       quiet = true;
@@ -196,6 +202,8 @@ int main(int argc, char** argv) {
     fprintf(stderr, "hycol-softboard: the gateway refuses the configuration of %s (%d)\n", model->name, (int)init);
     return 1;
   }
+  hycol_gw_set_safety_torque(&gw, safety);
+  if (!safety) fprintf(stderr, "hycol-softboard: --safety off: the host's torques are relayed without the safety torque\n");
   if (fifo != 0) {
     struct sched_param sp;
     memset(&sp, 0, sizeof sp);

@@ -234,7 +234,7 @@ static void evaluate_model(hycol_gateway* gw) {
   if (gw->all_seen && !gw->model_evaluated) fault(gw, HYCOL_GW_FAULT_MODEL);
   for (uint32_t j = 0; j < joints; ++j) {
     const float tau = gw->data.tau[j];
-    gw->tau_safety[j] = gw->model_evaluated && is_finite(tau) ? tau : 0.0f;
+    gw->tau_safety[j] = gw->model_evaluated && !gw->safety_off && is_finite(tau) ? tau : 0.0f;
   }
 }
 
@@ -484,4 +484,8 @@ void hycol_gw_tick(hycol_gateway* gw, const hycol_board* b) {
   if (!send_host_state(gw, b, now)) send_telemetry(gw, b, now);
   b->fault_output(b->context, gw->state != HYCOL_GW_ARMED);
   b->watchdog_kick(b->context);
+}
+
+void hycol_gw_set_safety_torque(hycol_gateway* gw, bool enabled) {
+  if (gw != NULL) gw->safety_off = !enabled;
 }

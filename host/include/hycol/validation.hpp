@@ -64,4 +64,27 @@ using ValidationProgress = std::function<void(std::uint64_t done, std::uint64_t 
 ValidationResult validate_model(const Robot& robot, const SafetyModelDescription& d, const ValidationOptions& options,
                                 const ValidationProgress& progress = {});
 
+// A trajectory (rows of joint positions, the model's actuated order) against
+// the meshes: per model pair, the rows where the meshes collide, the smallest
+// mesh distance (FCL, 0 when colliding) and the model's smallest distance.
+struct TrajectoryPair {
+  std::string name;
+  std::uint64_t collisions = 0;
+  double min_mesh_distance = 0;
+  double min_model_distance = 0;
+  std::uint64_t first_collision_row = 0;  // valid when collisions > 0
+};
+struct TrajectoryResult {
+  std::uint64_t rows = 0;
+  std::uint64_t colliding_rows = 0;
+  std::vector<TrajectoryPair> pairs;
+};
+TrajectoryResult check_trajectory(const Robot& robot, const SafetyModelDescription& d,
+                                  const std::vector<std::vector<double>>& rows);
+
+// The joint positions of a CSV with a header naming them q_<joint> (as
+// hycol-motorsim --csv writes): one row per line, the model's joint order.
+// Throws InputError naming the file, line and column.
+std::vector<std::vector<double>> read_trajectory_csv(const std::string& path, const std::vector<std::string>& joints);
+
 }  // namespace hycol

@@ -40,7 +40,7 @@ Command register_validate(CLI::App& app) {
                                  "missed collisions and the lost range, whole robot and per pair");
   struct Args {
     RobotArgs robot;
-    std::string models, pairs, tables;
+    std::string models, pairs, tables, trajectory;
     std::uint64_t samples = 100000, seed = 1;
     unsigned threads = 0;
     bool json = false, fixed = false;
@@ -58,10 +58,45 @@ Command register_validate(CLI::App& app) {
   cmd->add_option("--tables", args->tables,
                   "A folder hycol generate wrote (e.g. generated/NAME): refuse unless its tables are the ones "
                   "validated (same CRC-32)");
+  cmd->add_option("--trajectory", args->trajectory,
+                  "Instead of uniform samples, every row of a CSV of joint positions (q_<joint> columns, as "
+                  "hycol-motorsim --csv writes): mesh collisions and distances per pair; exit 3 when the meshes "
+                  "collide");
   return [args]() {
     const auto t0 = std::chrono::steady_clock::now();
     const Robot robot = load(args->robot);
     const SafetyModelDescription d = describe_safety_model(robot, args->models, args->pairs);
+    if (!args->trajectory.empty()) {
+      const TrajectoryResult t = check_trajectory(robot, d, read_trajectory_csv(args->trajectory, d.joint_names));
+      if (args->json) {
+        nlohmann::json j;
+        j["trajectory"] = args->trajectory;
+        j["rows"] = t.rows;
+        j["colliding_rows"] = t.colliding_rows;
+        j["pairs"] = nlohmann::json::array();
+        for (const TrajectoryPair& p : t.pairs)
+          j["pairs"].push_back({{"name", p.name},
+                                {"collisions", p.collisions},
+                                {"min_mesh_distance", p.min_mesh_distance},
+                                {"min_model_distance", p.min_model_distance}});
+        std::printf("%s\n", j.dump(2).c_str());
+      } else {
+        std::printf("%s: %llu rows, mesh collisions in %llu\n", args->trajectory.c_str(),
+                    static_cast<unsigned long long>(t.rows), static_cast<unsigned long long>(t.colliding_rows));
+        std::vector<const TrajectoryPair*> order;
+        for (const TrajectoryPair& p : t.pairs) order.push_back(&p);
+        std::stable_sort(order.begin(), order.end(), [](const TrajectoryPair* a, const TrajectoryPair* b) {
+          return a->min_mesh_distance < b->min_mesh_distance;
+        });
+        std::printf("  %-32s %10s %16s %17s\n", "pair (closest first)", "collisions", "min mesh dist m",
+                    "min model dist");
+        for (std::size_t k = 0; k < order.size() && k < 12; ++k)
+          std::printf("  %-32s %10llu %16s %17s\n", order[k]->name.c_str(),
+                      static_cast<unsigned long long>(order[k]->collisions), fmt(order[k]->min_mesh_distance, 4).c_str(),
+                      fmt(order[k]->min_model_distance, 4).c_str());
+      }
+      return t.colliding_rows == 0 ? 0 : 3;
+    }
     ValidationOptions options;
     options.samples = args->samples;
     options.seed = args->seed;

@@ -110,6 +110,7 @@ typedef struct {
   float q_hat[HYCOL_MAX_JOINTS], v_hat[HYCOL_MAX_JOINTS];
   float tau_safety[HYCOL_MAX_JOINTS];
   bool model_evaluated; /* this tick: every joint had been heard from and the model ran */
+  bool safety_off;      /* hycol_gw_set_safety_torque(gw, false): τ_safety not added */
   float tau_sent[HYCOL_MAX_JOINTS];   /* joint side, last command sent */
   uint64_t next_send_us[HYCOL_GW_MAX_MOTORS];
   /* Per tick, from the clock read at its start (update_joints): */
@@ -139,6 +140,11 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* config, const hy
 
 /* One tick at board->now_us(). */
 void hycol_gw_tick(hycol_gateway* gw, const hycol_board* board);
+
+/* The comparison runs of the soft-board only (hycol-softboard --safety off,
+ * docs/softboard.md): relays the host's torques without τ_safety (the model
+ * still runs, for telemetry). Init enables it; no MCU board calls this. */
+void hycol_gw_set_safety_torque(hycol_gateway* gw, bool enabled);
 
 #ifdef __cplusplus
 }

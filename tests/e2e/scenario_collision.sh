@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# A scenario that collides without the safety layer, run twice in the
+# soft-board world on real vcan (inside user-mode Linux): --safety off, then
+# on. The truth is FCL on the robot's meshes along the simulated trajectory
+# (hycol validate --trajectory on hycol-motorsim's CSV, one row per ms).
+#
+#   scenario_collision.sh BIN_DIR HYCOL ROBOT_YAML MODEL URDF SCENARIO TICKS OUT_DIR
+#
+# Asserts: safety off, the meshes collide; safety on, no mesh collision over
+# the whole run; both ARMED without a fault. OUT_DIR/summary.txt has each
+# run's closest pairs (mesh and model distances).
+set -euo pipefail
+bin=$1 hycol=$2 robot=$3 model=$4 urdf=$5 scenario=$6 ticks=$7 out=$8
+source "$(dirname "${BASH_SOURCE[0]}")/world.sh"
+mkdir -p "$out"
+rm -rf "${out:?}"/*
+: > "$out/summary.txt"
+for safety in off on; do
+  mkdir -p "$out/safety-$safety"
+  start_candump "$out/safety-$safety"
+  run_world "$bin" "$model" "$urdf" "$scenario" "$ticks" "$safety" "$out/safety-$safety"
+  stop_candump
+  set +e
+  "$hycol" validate "$robot" --trajectory "$out/safety-$safety/joints.csv" > "$out/safety-$safety/truth.txt" 2>&1
+  rc=$?
+  set -e
+  { echo "== safety $safety (exit $rc)"; head -8 "$out/safety-$safety/truth.txt"; } >> "$out/summary.txt"
+  case "$safety:$rc" in
+    off:3) ;;
+    off:*) fail "safety off: the meshes did not collide (exit $rc): the scenario does not test the layer" ;;
+    on:0) ;;
+    on:*) fail "safety on: the meshes collide (exit $rc): $(head -2 "$out/safety-$safety/truth.txt")" ;;
+  esac
+done
+cat "$out/summary.txt"
+echo "PASS: a collision without the safety layer, none with it"

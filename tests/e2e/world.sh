@@ -1,0 +1,51 @@
+# Sourced by the e2e scripts: the soft-board world on vcan0, vcan1 (motor
+# buses) and vcanh (host bus), inside user-mode Linux.
+#
+#   start_candump OUT            candump -L of the three buses into OUT/traffic.log, once it listens
+#   stop_candump
+#   run_world BIN MODEL URDF SCENARIO TICKS SAFETY OUT
+#       hycol-motorsim (the clock), hycol-pilot (SCENARIO), hycol-softboard
+#       (--safety SAFETY) for TICKS ticks; their outputs and CSVs in OUT.
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+start_candump() {
+  local out=$1
+  candump -L vcan0 vcan1 vcanh > "$out/traffic.log" &
+  dump=$!
+  listening() { for i in vcan0 vcan1 vcanh; do grep -q " $i 7FF#" "$out/traffic.log" || return 1; done; }
+  for _ in $(seq 1 200); do
+    for i in vcan0 vcan1 vcanh; do cansend $i 7FF#; done
+    listening && return 0
+    sleep 0.05
+  done
+  fail "candump did not start"
+}
+
+stop_candump() {
+  sleep 0.3
+  kill "$dump" 2>/dev/null || true
+  wait "$dump" 2>/dev/null || true
+}
+
+run_world() {
+  local bin=$1 model=$2 urdf=$3 scenario=$4 ticks=$5 safety=$6 out=$7
+  mkdir -p "$out"
+  rm -f "$out"/*.clock "$out"/*.ack
+  mkfifo "$out/pilot.clock" "$out/pilot.ack" "$out/board.clock" "$out/board.ack"
+  "$bin/hycol-pilot" --model "$model" --scenario "$scenario" --bus host=vcanh --clock 3 --ack 4 --csv "$out/pilot.csv" \
+    3< "$out/pilot.clock" 4> "$out/pilot.ack" > "$out/pilot.txt" 2> "$out/pilot.err" &
+  local pilot=$!
+  "$bin/hycol-softboard" --model "$model" --bus can0=vcan0 --bus can1=vcan1 --bus host=vcanh --clock 3 --ack 4 \
+    --safety "$safety" 3< "$out/board.clock" 4> "$out/board.ack" > "$out/softboard.txt" 2> "$out/softboard.err" &
+  local board=$!
+  "$bin/hycol-motorsim" --model "$model" --urdf "$urdf" --bus can0=vcan0 --bus can1=vcan1 --ticks "$ticks" \
+    --csv "$out/joints.csv" --clock-out 5 --ack-in 6 --clock-out 7 --ack-in 8 \
+    5> "$out/pilot.clock" 6< "$out/pilot.ack" 7> "$out/board.clock" 8< "$out/board.ack" \
+    > "$out/motorsim.txt" 2> "$out/motorsim.err" || fail "hycol-motorsim: $(cat "$out/motorsim.err")"
+  wait "$board" || fail "hycol-softboard exited with $? ($(cat "$out/softboard.err"))"
+  wait "$pilot" || fail "hycol-pilot exited with $? ($(cat "$out/pilot.err"))"
+  rm -f "$out"/*.clock "$out"/*.ack
+  grep -q "^softboard $model: $ticks ticks, state ARMED, faults latched 0x000" "$out/softboard.txt" ||
+    fail "safety $safety: the gateway did not end ARMED without a fault: $(head -1 "$out/softboard.txt")"
+}
