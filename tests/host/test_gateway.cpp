@@ -866,6 +866,30 @@ TEST(Gateway, GearedMotorsConvertBothWays) {
   EXPECT_GT(moteus, 0);
 }
 
+// The soft-board's comparison runs (--safety off): the model still runs, its
+// torque is not added.
+TEST(Gateway, SafetyTorqueCanBeLeftOutForComparisonRuns) {
+  World w;
+  arm(w);
+  // The front and hind left legs crossed: the safety torque is active.
+  const float crossed[12] = {0, 1.2f, -1.0f, 0, 0, 0, 0, -1.3f, 1.9f, 0, 0, 0};
+  for (int j = 0; j < 12; ++j) w.q[j] = crossed[j];
+  w.run(5);
+  float largest = 0;
+  for (int j = 0; j < 12; ++j) largest = std::max(largest, std::abs(w.gw.tau_safety[j]));
+  ASSERT_GT(largest, 0.1f);
+  hycol_gw_set_safety_torque(&w.gw, false);
+  w.run(5);
+  EXPECT_TRUE(w.gw.model_evaluated);
+  for (int j = 0; j < 12; ++j) EXPECT_EQ(w.gw.tau_safety[j], 0.0f) << j;
+  EXPECT_GT(w.gw.data.active_count, 0u);  // the model still sees the pairs
+  hycol_gw_set_safety_torque(&w.gw, true);
+  w.run(5);
+  largest = 0;
+  for (int j = 0; j < 12; ++j) largest = std::max(largest, std::abs(w.gw.tau_safety[j]));
+  EXPECT_GT(largest, 0.1f);
+}
+
 }  // namespace
 
 // The configurations `hycol generate` wrote from the robots' can: sections

@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 
 #include "hycol/bodies.hpp"
+#include "hycol/error.hpp"
 #include "hycol/collision_scene.hpp"
 #include "hycol/firmware_model.hpp"
 #include "hycol/kinematics.hpp"
@@ -155,6 +157,50 @@ TEST(CliValidate, JsonHasTheIssuesKeysAndTablesAreChecked) {
                                          "--samples", "10", "--tables", hycol::test::source_path("generated/solo12")});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("generated/solo12"), std::string::npos) << bad.err;
+}
+
+// A trajectory through the crossed legs of `./run demo`: the rows there
+// collide on the meshes, the standing ones do not; the CSV reader names
+// the file, line and column of what it cannot read.
+TEST(Validate, TrajectoryRowsAgainstTheMeshes) {
+  const std::vector<double> standing(12, 0.0);
+  const std::vector<double> crossed = {0, 1.2, -1.0, 0, 0, 0, 0, -1.3, 1.9, 0, 0, 0};
+  const TrajectoryResult t = check_trajectory(hookquad().robot, hookquad().d, {standing, crossed, standing});
+  EXPECT_EQ(t.rows, 3u);
+  EXPECT_EQ(t.colliding_rows, 1u);
+  bool crossing = false;
+  for (const TrajectoryPair& p : t.pairs) {
+    if (p.collisions > 0) {
+      EXPECT_EQ(p.first_collision_row, 1u) << p.name;
+      EXPECT_EQ(p.min_mesh_distance, 0.0) << p.name;
+      EXPECT_LE(p.min_model_distance, 0.0) << p.name << ": a mesh collision the model missed";
+      crossing = crossing || p.name == "FL_LOWER_LEG|HL_LOWER_LEG";
+    }
+  }
+  EXPECT_TRUE(crossing);
+  const std::string dir = hycol::test::temp_dir("trajectory");
+  const std::string good = dir + "/good.csv", bad = dir + "/bad.csv";
+  {
+    std::ofstream f(good);
+    f << "t_us";
+    for (const auto& j : hookquad().d.joint_names) f << ",q_" << j;
+    f << ",tau_x\n0";
+    for (int j = 0; j < 12; ++j) f << "," << 0.01 * j;
+    f << ",5\n";
+  }
+  const auto rows = read_trajectory_csv(good, hookquad().d.joint_names);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_DOUBLE_EQ(rows[0][11], 0.11);
+  {
+    std::ofstream f(bad);
+    f << "t_us,q_FL_HAA\n0,1\n";
+  }
+  try {
+    read_trajectory_csv(bad, hookquad().d.joint_names);
+    FAIL() << "a missing column was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad + ":1: no column q_FL_HFE"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
