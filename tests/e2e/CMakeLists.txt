@@ -58,3 +58,17 @@ if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
   set_tests_properties(e2e.scenario.crossing_legs.hookquad PROPERTIES LABELS e2e TIMEOUT 600)
 endif()
 
+# Losses on vcan: a drive (HAA of the front right leg, joint 3) that stops
+# answering and a controller that falls silent, each at 0.4 s of the stand
+# scenario: SAFE within the timeout, the other drives damping, no collision.
+if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
+  add_test(NAME e2e.loss.hookquad
+    COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --
+      "${CMAKE_CURRENT_SOURCE_DIR}/loss.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
+      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/robot.yaml" hookquad
+      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/hookquad.urdf"
+      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/scenarios/stand.yaml" 3
+      "${CMAKE_CURRENT_BINARY_DIR}/loss-hookquad")
+  set_tests_properties(e2e.loss.hookquad PROPERTIES LABELS e2e TIMEOUT 600)
+endif()
+

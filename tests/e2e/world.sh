@@ -6,6 +6,8 @@
 #   run_world BIN MODEL URDF SCENARIO TICKS SAFETY OUT
 #       hycol-motorsim (the clock), hycol-pilot (SCENARIO), hycol-softboard
 #       (--safety SAFETY) for TICKS ticks; their outputs and CSVs in OUT.
+#       MOTORSIM_ARGS / PILOT_ARGS add arguments; END (default "ARMED,
+#       faults latched 0x000") is the soft-board's expected final line.
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
@@ -33,19 +35,21 @@ run_world() {
   mkdir -p "$out"
   rm -f "$out"/*.clock "$out"/*.ack
   mkfifo "$out/pilot.clock" "$out/pilot.ack" "$out/board.clock" "$out/board.ack"
-  "$bin/hycol-pilot" --model "$model" --scenario "$scenario" --bus host=vcanh --clock 3 --ack 4 --csv "$out/pilot.csv" \
+  # shellcheck disable=SC2086
+  "$bin/hycol-pilot" --model "$model" --scenario "$scenario" --bus host=vcanh --clock 3 --ack 4 --csv "$out/pilot.csv" ${PILOT_ARGS:-} \
     3< "$out/pilot.clock" 4> "$out/pilot.ack" > "$out/pilot.txt" 2> "$out/pilot.err" &
   local pilot=$!
   "$bin/hycol-softboard" --model "$model" --bus can0=vcan0 --bus can1=vcan1 --bus host=vcanh --clock 3 --ack 4 \
     --safety "$safety" 3< "$out/board.clock" 4> "$out/board.ack" > "$out/softboard.txt" 2> "$out/softboard.err" &
   local board=$!
   "$bin/hycol-motorsim" --model "$model" --urdf "$urdf" --bus can0=vcan0 --bus can1=vcan1 --ticks "$ticks" \
-    --csv "$out/joints.csv" --clock-out 5 --ack-in 6 --clock-out 7 --ack-in 8 \
+    --csv "$out/joints.csv" --clock-out 5 --ack-in 6 --clock-out 7 --ack-in 8 ${MOTORSIM_ARGS:-} \
     5> "$out/pilot.clock" 6< "$out/pilot.ack" 7> "$out/board.clock" 8< "$out/board.ack" \
     > "$out/motorsim.txt" 2> "$out/motorsim.err" || fail "hycol-motorsim: $(cat "$out/motorsim.err")"
   wait "$board" || fail "hycol-softboard exited with $? ($(cat "$out/softboard.err"))"
   wait "$pilot" || fail "hycol-pilot exited with $? ($(cat "$out/pilot.err"))"
   rm -f "$out"/*.clock "$out"/*.ack
-  grep -q "^softboard $model: $ticks ticks, state ARMED, faults latched 0x000" "$out/softboard.txt" ||
-    fail "safety $safety: the gateway did not end ARMED without a fault: $(head -1 "$out/softboard.txt")"
+  local end=${END:-"ARMED, faults latched 0x000"}
+  grep -q "^softboard $model: $ticks ticks, state $end" "$out/softboard.txt" ||
+    fail "safety $safety: the gateway did not end '$end': $(head -1 "$out/softboard.txt")"
 }

@@ -8,7 +8,10 @@
 // pairs are released in the order given (the pilot, then the soft-board).
 //
 //   hycol-motorsim --model NAME --urdf FILE --bus BUS=IFACE... (--clock-out FD --ack-in FD)...
-//                  [--ticks N] [--csv FILE]
+//                  [--ticks N] [--csv FILE] [--mute JOINT@T_US]
+//
+// --mute: from T on, that joint's drive still acts on the commands it gets
+// but its replies are lost (the gateway's reply timeout is what is tested).
 //
 // Exit 0 after N ticks, 2 for bad arguments or input (one line naming it),
 // 1 when the soft-board stops acknowledging.
@@ -55,6 +58,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> bus_args;
   std::vector<long> clock_fds, ack_fds;  // released in the order given: the pilot, then the soft-board
   unsigned long long max_ticks = 10000;
+  long mute_joint = -1;
+  unsigned long long mute_at_us = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
@@ -66,6 +71,13 @@ int main(int argc, char** argv) {
     else if (a == "--ack-in") ack_fds.push_back(std::strtol(v, nullptr, 10));
     else if (a == "--ticks") max_ticks = std::strtoull(v, nullptr, 10);
     else if (a == "--csv") csv_path = v;
+    else if (a == "--mute") {  // JOINT@T_US: that joint's drive stops answering at T
+      const std::string m = v;
+      const std::size_t at = m.find('@');
+      if (at == std::string::npos) return fail("--mute: expected JOINT@T_US, got '" + m + "'");
+      mute_joint = std::strtol(m.substr(0, at).c_str(), nullptr, 10);
+      mute_at_us = std::strtoull(m.substr(at + 1).c_str(), nullptr, 10);
+    }
     else return fail("unknown argument '" + a + "'");
     ++i;
   }
@@ -152,7 +164,8 @@ int main(int argc, char** argv) {
           bool has = false;
           if (drv.receive(f, now, d->qpos[qpos[j]], d->qvel[dof[j]], &reply, &has)) {
             ++commands;
-            if (has && socketcan_send(&buses[b], &reply) == 0) ++replies;
+            const bool muted = j == mute_joint && now >= mute_at_us;  // a drive that fell off the bus
+            if (has && !muted && socketcan_send(&buses[b], &reply) == 0) ++replies;
           }
         }
       }

@@ -6,6 +6,7 @@
 // --clock (time in µs), an ack line on --ack after it.
 //
 //   hycol-pilot --model NAME --scenario FILE --bus host=IFACE --clock FD --ack FD [--csv FILE]
+//               [--stop-at T_US]   (no command from T on: the host stream is lost)
 //
 // Scenario (YAML): rate_hz (default 1000), kp (N·m/rad), kd (N·m·s/rad), and
 // waypoints: [{t: seconds, q: [rad, actuated order]}...] in time order.
@@ -95,6 +96,7 @@ const char* state_name(int s) {
 int main(int argc, char** argv) {
   std::string model_name, scenario_path, bus_arg, csv_path;
   long clock_fd = -1, ack_fd = -1;
+  unsigned long long stop_at_us = ~0ull;  // --stop-at: the controller falls silent
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
@@ -105,6 +107,7 @@ int main(int argc, char** argv) {
     else if (a == "--clock") clock_fd = std::strtol(v, nullptr, 10);
     else if (a == "--ack") ack_fd = std::strtol(v, nullptr, 10);
     else if (a == "--csv") csv_path = v;
+    else if (a == "--stop-at") stop_at_us = std::strtoull(v, nullptr, 10);
     else return fail("unknown argument '" + a + "'");
     ++i;
   }
@@ -156,7 +159,7 @@ int main(int argc, char** argv) {
       last_state = state;
     }
     const std::vector<double> q_ref = reference(scenario, static_cast<double>(now) * 1e-6);
-    if (now >= next_us) {
+    if (now >= next_us && now < stop_at_us) {
       next_us = now + period_us;
       ++sequence;
       for (std::uint8_t first = 0; first < config.motor_count; first = static_cast<std::uint8_t>(first + 6)) {
