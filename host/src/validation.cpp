@@ -18,6 +18,7 @@ namespace hycol {
 namespace {
 
 constexpr std::uint64_t kChunk = 1024;
+constexpr double kTrajectoryNear = 0.05;  // m or rad: check_trajectory's exact mesh distances
 
 struct PairBodies {
   int a = -1, b = -1;  // indices into the collision bodies
@@ -197,10 +198,18 @@ TrajectoryResult check_trajectory(const Robot& robot, const SafetyModelDescripti
       const Body& B = bodies[static_cast<std::size_t>(pair_bodies[p].b)];
       TrajectoryPair& tp = result.pairs[p];
       const bool hit = collide_elements(cdata, A.elements, B.elements);
-      const double mesh = hit ? 0.0 : std::max(0.0, distance_elements(cdata, A.elements, B.elements).distance);
       if (hit && tp.collisions++ == 0) tp.first_collision_row = result.rows;
       any = any || hit;
-      tp.min_mesh_distance = std::min(tp.min_mesh_distance, mesh);
+      // The exact mesh distance (FCL, ~0.5 ms a pair on Solo-12's meshes)
+      // only where the model comes within kTrajectoryNear: the capsules
+      // contain the meshes, so a capsule pair's model distance is a lower
+      // bound of its mesh distance.
+      if (hit) {
+        tp.min_mesh_distance = 0.0;
+      } else if (distance[p] < kTrajectoryNear) {
+        tp.min_mesh_distance =
+            std::min(tp.min_mesh_distance, std::max(0.0, distance_elements(cdata, A.elements, B.elements).distance));
+      }
       tp.min_model_distance = std::min(tp.min_model_distance, distance[p]);
     }
     result.colliding_rows += any;

@@ -72,3 +72,18 @@ if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
   set_tests_properties(e2e.loss.hookquad PROPERTIES LABELS e2e TIMEOUT 600)
 endif()
 
+# Solo-12's front feet crossing (host/robots/solo12/scenarios/
+# crossing_feet.yaml): MuJoCo on the shared meshes, its contacts off (the
+# hulls of base and upper legs overlap at rest; the truth is FCL).
+set(solo12_urdf "${HYCOL_SHARED_DIR}/robots/example-robot-data/robots/solo_description/robots/solo12.urdf")
+if(TARGET hycol-pilot AND TARGET hycol_gateway_solo12)
+  add_test(NAME e2e.scenario.crossing_feet.solo12
+    COMMAND "${uml}" --vcan vcan0:fd --vcan vcan1:fd --vcan vcanh:fd --
+      env "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --contacts off"
+      "${CMAKE_CURRENT_SOURCE_DIR}/scenario_collision.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
+      "${PROJECT_SOURCE_DIR}/host/robots/solo12/robot.yaml" solo12 "${solo12_urdf}"
+      "${PROJECT_SOURCE_DIR}/host/robots/solo12/scenarios/crossing_feet.yaml" 15000
+      "${CMAKE_CURRENT_BINARY_DIR}/scenario-crossing-feet-solo12")
+  set_tests_properties(e2e.scenario.crossing_feet.solo12 PROPERTIES LABELS e2e TIMEOUT 900)
+endif()
+

@@ -8,8 +8,7 @@
 #
 # Asserts: safety off, the meshes collide; safety on, no mesh collision over
 # the whole run; both ARMED without a fault. OUT_DIR/summary.txt has each
-# run's closest pairs (mesh and model distances), safety-*/truth.json every
-# pair's.
+# run's closest pairs (mesh and model distances), safety-*/truth.txt more.
 set -euo pipefail
 bin=$1 hycol=$2 robot=$3 model=$4 urdf=$5 scenario=$6 ticks=$7 out=$8
 source "$(dirname "${BASH_SOURCE[0]}")/world.sh"
@@ -25,7 +24,6 @@ for safety in off on; do
   "$hycol" validate "$robot" --trajectory "$out/safety-$safety/joints.csv" > "$out/safety-$safety/truth.txt" 2>&1
   rc=$?
   set -e
-  "$hycol" validate "$robot" --trajectory "$out/safety-$safety/joints.csv" --json > "$out/safety-$safety/truth.json" || true
   { echo "== safety $safety (exit $rc)"; head -14 "$out/safety-$safety/truth.txt"; } >> "$out/summary.txt"
   case "$safety:$rc" in
     off:3) ;;

@@ -8,7 +8,8 @@
 // pairs are released in the order given (the pilot, then the soft-board).
 //
 //   hycol-motorsim --model NAME --urdf FILE --bus BUS=IFACE... (--clock-out FD --ack-in FD)...
-//                  [--ticks N] [--csv FILE] [--mute JOINT@T_US]
+//                  [--ticks N] [--csv FILE] [--mute JOINT@T_US] [--package-path NAME=DIR]
+//                  [--contacts on|off]
 //
 // --mute: from T on, that joint's drive still acts on the commands it gets
 // but its replies are lost (the gateway's reply timeout is what is tested).
@@ -17,7 +18,14 @@
 // 1 when the soft-board stops acknowledging.
 #include <mujoco/mujoco.h>
 
+#include <unistd.h>
+
 #include <cinttypes>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -51,6 +59,70 @@ const char* mode_name(SimulatedDriver::Mode m) {
   return "?";
 }
 
+// MuJoCo reads a URDF with its meshes in one folder, named without their
+// folders, when the URDF carries <mujoco><compiler meshdir=.../></mujoco>
+// (../shared/NOTES.md). A URDF with meshes is rewritten so: its meshes
+// (package:// URLs resolved with --package-path NAME=DIR, other paths
+// relative to the URDF) linked into a folder of their own, their file names
+// reduced to the base names, the compiler element added. Returns the file to
+// load (the URDF itself when it has no mesh); throws std::runtime_error.
+std::string mujoco_urdf(const std::string& urdf, const std::map<std::string, std::string>& packages,
+                        std::string* folder) {
+  std::ifstream in(urdf);
+  if (!in) throw std::runtime_error(urdf + ": cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::regex mesh(R"re(<mesh\s+filename="([^"]+)")re");
+  if (!std::regex_search(text, mesh)) return urdf;
+  char templ[] = "/tmp/hycol-motorsim.XXXXXX";
+  if (mkdtemp(templ) == nullptr) throw std::runtime_error("cannot create a folder for MuJoCo's meshes");
+  *folder = templ;
+  const std::filesystem::path base = std::filesystem::path(urdf).parent_path();
+  std::map<std::string, std::string> linked;  // base name -> source
+  std::string out;
+  auto begin = std::sregex_iterator(text.begin(), text.end(), mesh);
+  std::size_t last = 0;
+  for (auto it = begin; it != std::sregex_iterator(); ++it) {
+    const std::string url = (*it)[1].str();
+    std::string file;
+    if (url.rfind("package://", 0) == 0) {
+      const std::string rest = url.substr(10);
+      const std::string package = rest.substr(0, rest.find('/'));
+      const auto p = packages.find(package);
+      if (p == packages.end())
+        throw std::runtime_error(urdf + ": mesh " + url + ": no --package-path " + package + "=DIR");
+      file = p->second + rest.substr(package.size());
+    } else {
+      file = (base / url).string();
+    }
+    if (!std::filesystem::exists(file)) throw std::runtime_error(urdf + ": mesh " + url + ": no file " + file);
+    const std::string name = std::filesystem::path(file).filename().string();
+    const auto seen = linked.find(name);
+    if (seen == linked.end()) {
+      std::filesystem::create_symlink(std::filesystem::absolute(file), *folder + "/" + name);
+      linked[name] = file;
+    } else if (std::filesystem::canonical(seen->second) != std::filesystem::canonical(file)) {
+      throw std::runtime_error(urdf + ": two meshes named " + name + " (MuJoCo drops their folders)");
+    }
+    out += text.substr(last, static_cast<std::size_t>(it->position(1)) - last) + name;
+    last = static_cast<std::size_t>(it->position(1) + it->length(1));
+  }
+  out += text.substr(last);
+  const std::smatch robot = [&] {
+    std::smatch m;
+    std::regex_search(out, m, std::regex(R"(<robot[^>]*>)"));
+    return m;
+  }();
+  if (robot.empty()) throw std::runtime_error(urdf + ": no <robot> element");
+  const std::size_t at = static_cast<std::size_t>(robot.position(0) + robot.length(0));
+  out.insert(at, "\n<mujoco><compiler meshdir=\"" + *folder +
+                     "\" balanceinertia=\"true\" discardvisual=\"true\"/></mujoco>\n");
+  const std::string path = *folder + "/robot.urdf";
+  std::ofstream(path) << out;
+  return path;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,6 +131,8 @@ int main(int argc, char** argv) {
   std::vector<long> clock_fds, ack_fds;  // released in the order given: the pilot, then the soft-board
   unsigned long long max_ticks = 10000;
   long mute_joint = -1;
+  std::map<std::string, std::string> packages;
+  bool contacts = true;
   unsigned long long mute_at_us = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -71,7 +145,15 @@ int main(int argc, char** argv) {
     else if (a == "--ack-in") ack_fds.push_back(std::strtol(v, nullptr, 10));
     else if (a == "--ticks") max_ticks = std::strtoull(v, nullptr, 10);
     else if (a == "--csv") csv_path = v;
-    else if (a == "--mute") {  // JOINT@T_US: that joint's drive stops answering at T
+    else if (a == "--package-path") {
+      const std::string p = v;
+      const std::size_t eq = p.find('=');
+      if (eq == std::string::npos) return fail("--package-path: expected NAME=DIR, got '" + p + "'");
+      packages[p.substr(0, eq)] = p.substr(eq + 1);
+    } else if (a == "--contacts") {
+      if (std::string(v) != "on" && std::string(v) != "off") return fail("--contacts: on or off");
+      contacts = std::string(v) == "on";
+    } else if (a == "--mute") {  // JOINT@T_US: that joint's drive stops answering at T
       const std::string m = v;
       const std::size_t at = m.find('@');
       if (at == std::string::npos) return fail("--mute: expected JOINT@T_US, got '" + m + "'");
@@ -92,10 +174,21 @@ int main(int argc, char** argv) {
 
   // MuJoCo reads the URDF; the root stays fixed (no free joint), as in the
   // paper's experiments.
+  std::string mesh_folder, load_path;
+  try {
+    load_path = mujoco_urdf(urdf, packages, &mesh_folder);
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
   char error[1000] = "";
-  mjModel* m = mj_loadXML(urdf.c_str(), nullptr, error, sizeof error);
+  mjModel* m = mj_loadXML(load_path.c_str(), nullptr, error, sizeof error);
+  if (!mesh_folder.empty()) std::filesystem::remove_all(mesh_folder);
   if (m == nullptr) return fail(urdf + ": MuJoCo cannot load it: " + error);
   m->opt.timestep = config.tick_us * 1e-6;
+  // Off: MuJoCo collides convex hulls, and Solo-12's base and upper-leg hulls
+  // overlap at rest (../shared/NOTES.md): the collision truth is FCL on the
+  // meshes along the run instead (hycol validate --trajectory).
+  if (!contacts) m->opt.disableflags |= mjDSBL_CONTACT;
   mjData* d = mj_makeData(m);
   std::vector<int> qpos(config.motor_count), dof(config.motor_count);
   for (std::uint32_t j = 0; j < config.motor_count; ++j) {

@@ -66,7 +66,9 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
 
 // A trajectory (rows of joint positions, the model's actuated order) against
 // the meshes: per model pair, the rows where the meshes collide, the smallest
-// mesh distance (FCL, 0 when colliding) and the model's smallest distance.
+// mesh distance (FCL, 0 when colliding; computed on the rows where the
+// model's distance is below 0.05, infinity when it never is) and the model's
+// smallest distance.
 struct TrajectoryPair {
   std::string name;
   std::uint64_t collisions = 0;

@@ -90,7 +90,7 @@ Command register_validate(CLI::App& app) {
         });
         std::printf("  %-32s %10s %16s %17s\n", "pair (closest first)", "collisions", "min mesh dist m",
                     "min model dist");
-        for (std::size_t k = 0; k < order.size() && k < 12; ++k)
+        for (std::size_t k = 0; k < order.size(); ++k)
           std::printf("  %-32s %10llu %16s %17s\n", order[k]->name.c_str(),
                       static_cast<unsigned long long>(order[k]->collisions), fmt(order[k]->min_mesh_distance, 4).c_str(),
                       fmt(order[k]->min_model_distance, 4).c_str());
