@@ -24,7 +24,12 @@ for safety in off on; do
   "$hycol" validate "$robot" --trajectory "$out/safety-$safety/joints.csv" > "$out/safety-$safety/truth.txt" 2>&1
   rc=$?
   set -e
-  { echo "== safety $safety (exit $rc)"; head -14 "$out/safety-$safety/truth.txt"; } >> "$out/summary.txt"
+  # The gateway's own view (telemetry at its rate): the closest capsule pair it saw.
+  closest=$(awk -F, 'NR > 1 && $7 != "" { if (min == "" || $7 + 0 < min) { min = $7 + 0; pair = $8 } } END { print min " m (" pair ")" }' \
+    "$out/safety-$safety/telemetry.csv")
+  { echo "== safety $safety (exit $rc); the gateway's telemetry: closest capsule pair $closest"
+    head -14 "$out/safety-$safety/truth.txt"; } >> "$out/summary.txt"
+  [[ $(wc -l < "$out/safety-$safety/telemetry.csv") -gt 100 ]] || fail "safety $safety: fewer than 100 telemetry frames"
   case "$safety:$rc" in
     off:3) ;;
     off:*) fail "safety off: the meshes did not collide (exit $rc): the scenario does not test the layer" ;;

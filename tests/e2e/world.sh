@@ -36,7 +36,8 @@ run_world() {
   rm -f "$out"/*.clock "$out"/*.ack
   mkfifo "$out/pilot.clock" "$out/pilot.ack" "$out/board.clock" "$out/board.ack"
   # shellcheck disable=SC2086
-  "$bin/hycol-pilot" --model "$model" --scenario "$scenario" --bus host=vcanh --clock 3 --ack 4 --csv "$out/pilot.csv" ${PILOT_ARGS:-} \
+  "$bin/hycol-pilot" --model "$model" --scenario "$scenario" --bus host=vcanh --clock 3 --ack 4 --csv "$out/pilot.csv" \
+    --telemetry "$out/telemetry.csv" ${PILOT_ARGS:-} \
     3< "$out/pilot.clock" 4> "$out/pilot.ack" > "$out/pilot.txt" 2> "$out/pilot.err" &
   local pilot=$!
   "$bin/hycol-softboard" --model "$model" --bus can0=vcan0 --bus can1=vcan1 --bus host=vcanh --clock 3 --ack 4 \

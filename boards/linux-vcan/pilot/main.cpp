@@ -7,6 +7,7 @@
 //
 //   hycol-pilot --model NAME --scenario FILE --bus host=IFACE --clock FD --ack FD [--csv FILE]
 //               [--stop-at T_US]   (no command from T on: the host stream is lost)
+//               [--telemetry FILE] (the gateway's telemetry decoded, a CSV row per frame)
 //
 // Scenario (YAML): rate_hz (default 1000), kp (N·m/rad), kd (N·m·s/rad), and
 // waypoints: [{t: seconds, q: [rad, actuated order]}...] in time order.
@@ -94,7 +95,7 @@ const char* state_name(int s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string model_name, scenario_path, bus_arg, csv_path;
+  std::string model_name, scenario_path, bus_arg, csv_path, telemetry_path;
   long clock_fd = -1, ack_fd = -1;
   unsigned long long stop_at_us = ~0ull;  // --stop-at: the controller falls silent
   for (int i = 1; i < argc; ++i) {
@@ -108,6 +109,7 @@ int main(int argc, char** argv) {
     else if (a == "--ack") ack_fd = std::strtol(v, nullptr, 10);
     else if (a == "--csv") csv_path = v;
     else if (a == "--stop-at") stop_at_us = std::strtoull(v, nullptr, 10);
+    else if (a == "--telemetry") telemetry_path = v;
     else return fail("unknown argument '" + a + "'");
     ++i;
   }
@@ -136,6 +138,25 @@ int main(int argc, char** argv) {
     std::fprintf(csv, "\n");
   }
 
+  // The gateway's telemetry (docs/gateway.md, "Telemetry"): which pair is
+  // closest per class, at what distance, and the fault counters.
+  FILE* telemetry = telemetry_path.empty() ? nullptr : std::fopen(telemetry_path.c_str(), "w");
+  if (!telemetry_path.empty() && telemetry == nullptr) return fail(telemetry_path + ": cannot write");
+  if (telemetry != nullptr) {
+    std::fprintf(telemetry, "t_us,state,active_pairs,faults,ticks,deadline_misses,capsule_min_m,capsule_pair,"
+                            "joint_space_min_rad,joint_space_pair");
+    static const char* const kinds[] = {"tables", "host_timeout", "host_invalid", "reply_timeout", "reply_invalid",
+                                        "driver", "model", "send", "receive"};
+    for (const char* k : kinds) std::fprintf(telemetry, ",count_%s", k);
+    std::fprintf(telemetry, "\n");
+  }
+  const hycol_model_f32& fw = *sm->model;
+  auto u32 = [](const std::uint8_t* p) {
+    return std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) | (std::uint32_t(p[3]) << 24);
+  };
+  auto pair_name = [&](std::uint8_t at) -> std::string {
+    return at < fw.capsule_pair_count + fw.joint_space_pair_count ? fw.pair_names[at] : "";
+  };
   const std::uint64_t period_us = static_cast<std::uint64_t>(std::llround(1e6 / scenario.rate_hz));
   std::uint64_t next_us = 0, frames_sent = 0, states = 0;
   std::uint8_t sequence = 0;
@@ -147,6 +168,19 @@ int main(int argc, char** argv) {
     const std::uint64_t now = std::strtoull(line, nullptr, 10);
     hycol_can_frame f;
     while (socketcan_receive(&bus, &f) == 1) {
+      if (f.id == config.telemetry_id && f.len == 64 && telemetry != nullptr) {
+        const std::uint8_t* d = f.data;
+        const auto distance = [&](int at) {
+          const std::int16_t n = static_cast<std::int16_t>(d[at] | (d[at + 1] << 8));
+          return n == -32768 ? std::string("") : std::to_string(n * 1e-4);
+        };
+        std::fprintf(telemetry, "%" PRIu64 ",%u,%u,0x%03x,%u,%u,%s,%s,%s,%s", now, d[0], d[1], u32(d + 4), u32(d + 8),
+                     u32(d + 12), distance(16).c_str(), pair_name(d[18]).c_str(), distance(20).c_str(),
+                     pair_name(d[22]).c_str());
+        for (int k = 0; k < 9; ++k) std::fprintf(telemetry, ",%u", u32(d + 24 + 4 * k));
+        std::fprintf(telemetry, "\n");
+        continue;
+      }
       hycol_host_state s;
       if (f.id != config.host_state_id || hycol_host_decode_state(&f, &s) != HYCOL_CAN_OK) continue;
       ++states;
@@ -186,6 +220,7 @@ int main(int argc, char** argv) {
   std::printf("pilot %s: %" PRIu64 " command frames sent, %" PRIu64 " state frames, gateway %s, faults 0x%03x\n",
               sm->name, frames_sent, states, state_name(state), faults);
   if (csv != nullptr) std::fclose(csv);
+  if (telemetry != nullptr) std::fclose(telemetry);
   socketcan_close(&bus);
   return 0;
 }
