@@ -16,17 +16,9 @@ softboard=$1 motorsim=$2 model=$3 urdf=$4 out=$5
 ticks=3000
 mkdir -p "$out"
 rm -f "$out"/{traffic.log,clock,ack,softboard.txt,softboard.err,motorsim.txt,motorsim.err,joints.csv}
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/world.sh"
 
-candump -L vcan0 vcan1 vcanh > "$out/traffic.log" &
-dump=$!
-listening() { for i in vcan0 vcan1 vcanh; do grep -q " $i 7FF#" "$out/traffic.log" || return 1; done; }
-for _ in $(seq 1 200); do
-  for i in vcan0 vcan1 vcanh; do cansend $i 7FF#; done
-  listening && break
-  sleep 0.05
-done
-listening || fail "candump did not start"
+start_candump "$out"
 
 mkfifo "$out/clock" "$out/ack"
 "$softboard" --model "$model" --bus can0=vcan0 --bus can1=vcan1 --bus host=vcanh --clock 3 --ack 4 \
@@ -37,9 +29,7 @@ board=$!
 sim=$!
 wait "$sim" || fail "hycol-motorsim exited with $? ($(cat "$out/motorsim.err"))"
 wait "$board" || fail "hycol-softboard exited with $? ($(cat "$out/softboard.err"))"
-sleep 0.3
-kill "$dump" 2>/dev/null || true
-wait "$dump" 2>/dev/null || true
+stop_candump
 cat "$out/softboard.txt" "$out/motorsim.txt"
 
 grep -q "^softboard $model: $ticks ticks, state WAIT_DRIVERS, faults latched 0x000" "$out/softboard.txt" ||

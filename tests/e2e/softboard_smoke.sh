@@ -15,19 +15,9 @@ set -euo pipefail
 softboard=$1 model=$2 out=$3
 mkdir -p "$out"
 rm -f "$out"/{traffic.log,ack.txt,softboard.txt,softboard.err,clock}
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/world.sh"
 
-candump -L vcan0 vcan1 vcanh > "$out/traffic.log" &
-dump=$!
-# candump is listening once a probe frame (id 0x7FF, used by no robot here)
-# sent on each interface shows in its log.
-listening() { for i in vcan0 vcan1 vcanh; do grep -q " $i 7FF#" "$out/traffic.log" || return 1; done; }
-for _ in $(seq 1 200); do
-  for i in vcan0 vcan1 vcanh; do cansend $i 7FF#; done
-  listening && break
-  sleep 0.05
-done
-listening || fail "candump did not start"
+start_candump "$out"
 mkfifo "$out/clock"
 "$softboard" --model "$model" --bus can0=vcan0 --bus can1=vcan1 --bus host=vcanh --clock 3 --ack 4 \
   3< "$out/clock" 4> "$out/ack.txt" > "$out/softboard.txt" 2> "$out/softboard.err" &
@@ -52,9 +42,7 @@ seq 20000 100 39900 >&5  # ticks 201..400
 wait_acks 400
 exec 5>&-
 wait "$board" || fail "the soft-board exited with $? ($(cat "$out/softboard.err"))"
-sleep 0.3
-kill "$dump" 2>/dev/null || true
-wait "$dump" 2>/dev/null || true
+stop_candump
 
 cat "$out/softboard.txt"
 grep -q "400 ticks, state WAIT_DRIVERS" "$out/softboard.txt" || fail "not 400 ticks in WAIT_DRIVERS"

@@ -163,9 +163,7 @@ int main(int argc, char** argv) {
     else return fail("unknown argument '" + a + "'");
     ++i;
   }
-  const softboard_model* sm = nullptr;
-  for (std::size_t k = 0; k < softboard_model_count; ++k)
-    if (model_name == softboard_models[k].name) sm = &softboard_models[k];
+  const softboard_model* sm = softboard_find_model(model_name.c_str());
   if (sm == nullptr) return fail("--model: no generated gateway configuration '" + model_name + "'");
   if (urdf.empty() || clock_fds.empty() || clock_fds.size() != ack_fds.size() || max_ticks == 0)
     return fail("--urdf, --clock-out and --ack-in (in pairs) and a positive --ticks are required");

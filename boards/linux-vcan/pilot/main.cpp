@@ -113,9 +113,7 @@ int main(int argc, char** argv) {
     else return fail("unknown argument '" + a + "'");
     ++i;
   }
-  const softboard_model* sm = nullptr;
-  for (std::size_t k = 0; k < softboard_model_count; ++k)
-    if (model_name == softboard_models[k].name) sm = &softboard_models[k];
+  const softboard_model* sm = softboard_find_model(model_name.c_str());
   if (sm == nullptr) return fail("--model: no generated gateway configuration '" + model_name + "'");
   const hycol_gw_config& config = *sm->config;
   if (scenario_path.empty() || clock_fd < 0 || ack_fd < 0) return fail("--scenario, --clock and --ack are required");

@@ -157,9 +157,7 @@ int main(int argc, char** argv) {
     }
   }
   if (model_name == NULL) return usage("--model is required");
-  const softboard_model* model = NULL;
-  for (size_t i = 0; i < softboard_model_count; ++i)
-    if (strcmp(softboard_models[i].name, model_name) == 0) model = &softboard_models[i];
+  const softboard_model* model = softboard_find_model(model_name);
   if (model == NULL) {
     char why[160];
     snprintf(why, sizeof why, "--model: no generated gateway configuration '%s'", model_name);

@@ -347,6 +347,29 @@ static int32_t get_varuint(reader* r, uint32_t* value) {
   return HYCOL_CAN_ERR_MALFORMED;
 }
 
+/* A subframe's count (from the type byte, or a varuint after it when the
+ * type's count bits are 0) and its first register. */
+static int32_t get_subframe(reader* rd, uint32_t type, uint32_t* count, uint32_t* reg) {
+  *count = type & 3u;
+  int32_t rc;
+  if (*count == 0u) {
+    rc = get_varuint(rd, count);
+    if (rc != HYCOL_CAN_OK) return rc;
+    if (*count == 0u) return HYCOL_CAN_ERR_MALFORMED;
+  }
+  rc = get_varuint(rd, reg);
+  if (rc != HYCOL_CAN_OK) return rc;
+  if (*reg > 0xFFFFFFFFu - *count) return HYCOL_CAN_ERR_MALFORMED; /* register numbers would wrap */
+  return HYCOL_CAN_OK;
+}
+
+/* The next value of `width` bytes, little-endian (the caller checked they are there). */
+static uint32_t get_le(reader* rd, uint32_t width) {
+  uint32_t raw = 0u;
+  for (uint32_t b = 0; b < width; ++b) raw |= (uint32_t)rd->data[rd->pos++] << (8u * b);
+  return raw;
+}
+
 /* Two's complement sign extension of an int8/16/32 register (r: its
  * hycol_moteus_res) in defined arithmetic. */
 static int32_t signed_count(uint32_t raw, uint32_t r) {
@@ -459,23 +482,13 @@ int32_t hycol_moteus_decode_reply(const hycol_can_frame* frame, hycol_moteus_rep
     if (type == kWriteError || type == kReadError) return HYCOL_CAN_ERR_REMOTE;
     if ((type & 0xF0u) != kReply) return HYCOL_CAN_ERR_MALFORMED;
     const hycol_moteus_res res = (hycol_moteus_res)((type >> 2) & 3u);
-    uint32_t count = type & 3u;
-    int32_t rc;
-    if (count == 0u) {
-      rc = get_varuint(&rd, &count);
-      if (rc != HYCOL_CAN_OK) return rc;
-      if (count == 0u) return HYCOL_CAN_ERR_MALFORMED;
-    }
-    uint32_t reg;
-    rc = get_varuint(&rd, &reg);
+    uint32_t count, reg;
+    int32_t rc = get_subframe(&rd, type, &count, &reg);
     if (rc != HYCOL_CAN_OK) return rc;
     const uint32_t width = kWidth[(uint32_t)res];
     if (count > (rd.len - rd.pos) / width) return HYCOL_CAN_ERR_TRUNCATED;
-    if (reg > 0xFFFFFFFFu - count) return HYCOL_CAN_ERR_MALFORMED; /* register numbers would wrap */
     for (uint32_t i = 0; i < count; ++i) {
-      uint32_t raw = 0u;
-      for (uint32_t b = 0; b < width; ++b) raw |= (uint32_t)rd.data[rd.pos++] << (8u * b);
-      rc = store(&r, reg + i, res, raw);
+      rc = store(&r, reg + i, res, get_le(&rd, width));
       if (rc != HYCOL_CAN_OK) return rc;
     }
   }
@@ -564,17 +577,9 @@ int32_t hycol_moteus_decode_command(const hycol_can_frame* frame, hycol_moteus_c
     const uint32_t kind_bits = type & 0xF0u;
     if (kind_bits != kWrite && kind_bits != kRead) return HYCOL_CAN_ERR_MALFORMED;
     const hycol_moteus_res res = (hycol_moteus_res)((type >> 2) & 3u);
-    uint32_t count = type & 3u;
-    int32_t rc;
-    if (count == 0u) {
-      rc = get_varuint(&rd, &count);
-      if (rc != HYCOL_CAN_OK) return rc;
-      if (count == 0u) return HYCOL_CAN_ERR_MALFORMED;
-    }
-    uint32_t reg;
-    rc = get_varuint(&rd, &reg);
+    uint32_t count, reg;
+    int32_t rc = get_subframe(&rd, type, &count, &reg);
     if (rc != HYCOL_CAN_OK) return rc;
-    if (reg > 0xFFFFFFFFu - count) return HYCOL_CAN_ERR_MALFORMED; /* register numbers would wrap */
     if (kind_bits == kRead) {
       c.query = true; /* a read carries no values */
       continue;
@@ -582,9 +587,7 @@ int32_t hycol_moteus_decode_command(const hycol_can_frame* frame, hycol_moteus_c
     const uint32_t width = kWidth[(uint32_t)res];
     if (count > (rd.len - rd.pos) / width) return HYCOL_CAN_ERR_TRUNCATED;
     for (uint32_t i = 0; i < count; ++i) {
-      uint32_t raw = 0u;
-      for (uint32_t b = 0; b < width; ++b) raw |= (uint32_t)rd.data[rd.pos++] << (8u * b);
-      rc = store_command(&c, reg + i, res, raw);
+      rc = store_command(&c, reg + i, res, get_le(&rd, width));
       if (rc != HYCOL_CAN_OK) return rc;
     }
   }
