@@ -115,14 +115,14 @@ hycol_gw_config mit_config() {
     mo.zero_offset = 0.0f;
     mo.gear_ratio = 1.0f;
     mo.torque_limit = 5.0f;
-    mo.period_us = 200;
+    mo.period_us = 1200;  // 12 motors, one command per tick: each every 12 ticks
   }
   c.host_command_id = 0x100;
   c.host_state_id = 0x110;
   c.telemetry_id = 0x120;
   c.tick_us = kTick;
   c.host_timeout_us = 5000;
-  c.reply_timeout_us = 2000;
+  c.reply_timeout_us = 3000;
   c.max_extrapolation_us = 1000;
   c.state_period_us = 1000;
   c.telemetry_period_us = 10000;
@@ -133,7 +133,8 @@ hycol_gw_config mit_config() {
 }
 
 // The world around the gateway: drivers at configured joint positions that
-// answer every command, and a controller streaming a command every tick.
+// answer every command, and a controller streaming its commands as fast as
+// the gateway reads them (the next pair of frames once it has read the last).
 struct World {
   hycol_gw_config config = mit_config();
   hycol_gateway gw{};
@@ -165,6 +166,7 @@ struct World {
   }
 
   void stream_host() {
+    if (!board.rx[kHostBus].empty()) return;
     for (uint8_t first = 0; first < 12; first += 6) {
       if ((host_frames & (1u << (first / 6))) == 0) continue;
       hycol_host_command c{};
@@ -313,7 +315,7 @@ TEST(Gateway, SafetyTorquePushesCrossedLegsApart) {
     w.q[j] = crossed[j];
     w.host[j] = {crossed[j], 0, 10.0f, 0.1f, 0};
   }
-  w.run(10);
+  w.run(30);  // every motor answers within a period (12 ticks)
   float largest = 0;
   for (int j = 0; j < 12; ++j) largest = std::max(largest, std::abs(w.gw.tau_safety[j]));
   EXPECT_GT(largest, 0.1f) << "no safety torque with the legs crossed";
@@ -375,12 +377,14 @@ TEST(Gateway, RearmNeedsClearedFaultsAndAnArmRequest) {
   w.host_flags = HYCOL_HOST_ARM;
   w.run(20);
   EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE) << "a latched fault blocks re-arming";
+  // The host bus carries a command frame every other tick or so (one host
+  // frame a tick, read or sent): a few ticks for the flags to arrive.
   w.host_flags = HYCOL_HOST_CLEAR_FAULTS;
-  w.run(2);
+  w.run(5);
   EXPECT_EQ(w.gw.latched, 0u);
   EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE) << "clearing is not arming";
   w.host_flags = HYCOL_HOST_ARM;
-  w.run(2);
+  w.run(5);
   EXPECT_EQ(w.gw.state, HYCOL_GW_ARMED);
 }
 
@@ -650,7 +654,7 @@ TEST(Gateway, HostStateAndTelemetryFrames) {
       ASSERT_EQ(hycol_host_decode_state(&f, &s), HYCOL_CAN_OK);
       EXPECT_EQ(s.state, HYCOL_GW_ARMED);
       EXPECT_EQ(s.count, 6);
-      EXPECT_LT(s.joint[0].age_us, 1000u);
+      EXPECT_LE(s.joint[0].age_us, w.config.motors[0].period_us + kTick);  // a reply every period
       ++states;
     } else if (f.id == w.config.telemetry_id) {
       EXPECT_EQ(f.data[0], HYCOL_GW_ARMED);
@@ -828,11 +832,16 @@ TEST(Gateway, GearedMotorsConvertBothWays) {
   for (int j = 6; j < 12; ++j) EXPECT_NEAR(w.gw.joint[j].tau, w.config.motors[j].direction * 0.05f * 9.0f, 0.01f * 9.0f) << j;
   for (int j = 0; j < 12; ++j) w.host[j] = {w.q[j] + 0.1f, 0.2f, 30.0f, 0.4f, 0.5f};
   w.host_flags = 0;
-  for (int k = 0; k < 30; ++k) tick();
+  std::vector<hycol_can_frame> sent[2];  // the last period's commands (one motor a tick)
+  for (int k = 0; k < 30; ++k) {
+    tick();
+    for (uint8_t bus = 0; bus < 2 && k >= 18; ++bus)
+      sent[bus].insert(sent[bus].end(), w.last_sent[bus].begin(), w.last_sent[bus].end());
+  }
   ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
   int mit = 0, moteus = 0;
   for (uint8_t bus = 0; bus < 2; ++bus)
-    for (const hycol_can_frame& f : w.last_sent[bus]) {
+    for (const hycol_can_frame& f : sent[bus]) {
       const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(bus == 0 ? f.id : f.id & 0x7F));
       ASSERT_NE(mo, nullptr);
       const int j = mo->joint;
@@ -874,12 +883,12 @@ TEST(Gateway, SafetyTorqueCanBeLeftOutForComparisonRuns) {
   // The front and hind left legs crossed: the safety torque is active.
   const float crossed[12] = {0, 1.2f, -1.0f, 0, 0, 0, 0, -1.3f, 1.9f, 0, 0, 0};
   for (int j = 0; j < 12; ++j) w.q[j] = crossed[j];
-  w.run(5);
+  w.run(30);  // every motor answers within a period (12 ticks)
   float largest = 0;
   for (int j = 0; j < 12; ++j) largest = std::max(largest, std::abs(w.gw.tau_safety[j]));
   ASSERT_GT(largest, 0.1f);
   hycol_gw_set_safety_torque(&w.gw, false);
-  w.run(5);
+  w.run(2);
   EXPECT_TRUE(w.gw.model_evaluated);
   for (int j = 0; j < 12; ++j) EXPECT_EQ(w.gw.tau_safety[j], 0.0f) << j;
   EXPECT_GT(w.gw.data.active_count, 0u);  // the model still sees the pairs

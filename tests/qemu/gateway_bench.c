@@ -14,9 +14,11 @@
  * Phases (docs/performance.md):
  *   boot     until ARMED (rearm_ticks of clean replies);
  *   armed    TICKS ticks of that traffic: typical (mean) and worst (max);
- *   busy     the same, but every motor bus also receives its full per-tick
- *            bound (HYCOL_GW_RX_PER_TICK frames), the host frames, state
- *            frames and telemetry all in one tick: the tick's upper bound.
+ *   busy     the same, but in every tick every bus holds what it can carry
+ *            in a tick, every motor is due and so are the state frames
+ *            and telemetry: the tick's upper bound;
+ *   backlog  every bus holds BACKLOG frames, as after a late tick: the loop
+ *            still reads one per bus (HYCOL_GW_RX_PER_TICK).
  * The loop's share of a tick is the tick minus one model evaluation on the
  * same inputs (the extrapolated state the tick evaluated), counted right
  * after it. Prints a GATEWAY line per phase; exits 1 when the loop's worst
@@ -53,6 +55,7 @@
 #define HYCOL_BENCH_LOOP_LIMIT LOOP_BUDGET
 #endif
 #define QUEUE 32u
+#define BACKLOG 8u
 #define SENT_MAX 8u
 
 typedef struct {
@@ -262,19 +265,24 @@ static uint32_t frames_per_tick(const hycol_gw_bus* bus, uint32_t bytes, uint32_
 
 static void run_loaded(stats* s, uint32_t ticks, bool backlog, uint32_t* tick) {
   const hycol_gw_config* c = &CONFIG;
+  uint32_t host_half = 0u;
   for (uint32_t k = 0; k < ticks; ++k) {
-    const uint32_t host_frames = backlog ? HYCOL_GW_RX_PER_TICK : frames_per_tick(&c->buses[c->host_bus], 64u, c->tick_us);
+    const uint32_t host_frames = backlog ? BACKLOG : frames_per_tick(&c->buses[c->host_bus], 64u, c->tick_us);
+    /* The controller's frames, the half the gateway read last time first
+     * turning to the other (the gateway reads one host frame a tick, or sends
+     * one): both halves keep arriving. */
     world.rx[c->host_bus].count = 0u;
     for (uint32_t f = 0; f < host_frames; f += 2u) host_commands(0u);
-    if (host_frames == 1u && (*tick & 1u) != 0u) { /* one frame a tick: the two halves take turns */
+    if (host_half != 0u) {
       hycol_can_frame skipped;
       (void)board_receive(&world, c->host_bus, &skipped);
     }
     if (world.rx[c->host_bus].count > host_frames) world.rx[c->host_bus].count = host_frames;
+    const uint32_t offered = world.rx[c->host_bus].count;
     for (uint8_t bus = 0; bus < c->bus_count; ++bus) {
       if (bus == c->host_bus) continue;
       const uint32_t bytes = c->motors[gw.bus_motor[bus][0]].protocol == HYCOL_GW_MIT ? 6u : 16u;
-      const uint32_t want = backlog ? HYCOL_GW_RX_PER_TICK : frames_per_tick(&c->buses[bus], bytes, c->tick_us);
+      const uint32_t want = backlog ? BACKLOG : frames_per_tick(&c->buses[bus], bytes, c->tick_us);
       world.rx[bus].count = 0u; /* the replies of the last tick's commands are among these */
       for (uint32_t k2 = 0; k2 < 4u * c->motor_count && world.rx[bus].count < want; ++k2) {
         const uint32_t m = gw.bus_motor[bus][(k2 + *tick) % gw.bus_motor_count[bus]];
@@ -286,6 +294,7 @@ static void run_loaded(stats* s, uint32_t ticks, bool backlog, uint32_t* tick) {
     gw.next_telemetry_us = world.now;
     for (uint32_t m = 0; m < c->motor_count; ++m) gw.next_send_us[m] = world.now; /* every bus sends */
     measure_tick(s);
+    if (world.rx[c->host_bus].count < offered) host_half ^= 1u;
     world.now += c->tick_us;
     ++*tick;
   }

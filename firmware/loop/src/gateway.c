@@ -63,6 +63,7 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
   gw->state = HYCOL_GW_BOOT;
   hycol_data_f32_init(&gw->data);
   memset(gw->motor_by_id, 0xFF, sizeof gw->motor_by_id);
+  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) gw->joint[j].stale = true; /* until its first reply */
   for (uint32_t m = 0; m < c->motor_count; ++m) {
     const hycol_gw_motor* mo = &c->motors[m];
     gw->bus_motor[mo->bus][gw->bus_motor_count[mo->bus]++] = (uint8_t)m;
@@ -112,6 +113,7 @@ static void store_state(hycol_gateway* gw, uint32_t m, float q_m, float v_m, flo
   s->tau = tau;
   s->time_us = now;
   s->seen = true;
+  s->stale = false;
 }
 
 static void receive_motor(hycol_gateway* gw, uint8_t bus, const hycol_can_frame* f, uint64_t now) {
@@ -147,14 +149,16 @@ static void receive_motor(hycol_gateway* gw, uint8_t bus, const hycol_can_frame*
   /* A frame of the other protocol's kind with that id: another device's. */
 }
 
-static void receive_host(hycol_gateway* gw, const hycol_can_frame* f, uint64_t now) {
-  if (f->id != gw->config->host_command_id) return;
+/* True when f was a command frame (decoded or refused): the tick's host-bus
+ * work. */
+static bool receive_host(hycol_gateway* gw, const hycol_can_frame* f, uint64_t now) {
+  if (f->id != gw->config->host_command_id) return false;
   hycol_host_command_header h;
   /* No range check beyond the decoder's: a host frame's int16 positions
    * (±6.55 rad) are all inside the model's ±HYCOL_MAX_ABS_Q (test_gateway). */
   if (hycol_host_decode_command_into(f, gw->config->motor_count, &h, gw->command) != HYCOL_CAN_OK) {
     fault(gw, HYCOL_GW_FAULT_HOST_INVALID);
-    return;
+    return true;
   }
   for (uint32_t k = 0; k < h.count; ++k) {
     gw->command_time_us[h.first + k] = now;
@@ -173,23 +177,42 @@ static void receive_host(hycol_gateway* gw, const hycol_can_frame* f, uint64_t n
   }
   gw->command_sequence = h.sequence;
   gw->pending_flags |= h.flags;
+  return true;
 }
 
-static void receive_all(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
-  for (uint8_t bus = 0; bus < gw->config->bus_count; ++bus) {
-    for (uint32_t k = 0; k < HYCOL_GW_RX_PER_TICK; ++k) {
-      hycol_can_frame f;
-      const int32_t r = b->receive(b->context, bus, &f);
-      if (r == 0) break;
-      if (r < 0 || f.len > HYCOL_CAN_MAX_LEN) {
-        fault(gw, HYCOL_GW_FAULT_RECEIVE);
-        break;
-      }
-      ++gw->frames_received;
-      if (bus == gw->config->host_bus) receive_host(gw, &f, now);
-      else receive_motor(gw, bus, &f, now);
-    }
+/* The next frame of a bus into f: false when there is none or the bus
+ * reported an error (counted). */
+static bool receive_frame(hycol_gateway* gw, const hycol_board* b, uint8_t bus, hycol_can_frame* f) {
+  const int32_t r = b->receive(b->context, bus, f);
+  if (r == 0) return false;
+  if (r < 0 || f->len > HYCOL_CAN_MAX_LEN) {
+    fault(gw, HYCOL_GW_FAULT_RECEIVE);
+    return false;
   }
+  ++gw->frames_received;
+  return true;
+}
+
+/* One frame per motor bus (HYCOL_GW_RX_PER_TICK). */
+static void receive_motors(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
+  const hycol_gw_config* c = gw->config;
+  for (uint8_t bus = 0; bus < c->bus_count; ++bus) {
+    hycol_can_frame f;
+    if (bus != c->host_bus && receive_frame(gw, b, bus, &f)) receive_motor(gw, bus, &f, now);
+  }
+}
+
+/* The host bus's work is one frame per tick, read or sent: a command frame
+ * read leaves the state frame due for the next tick, and after a tick that
+ * read one, a due state or telemetry frame goes before the next read. True
+ * when this tick read a command frame. */
+static bool receive_host_bus(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
+  const bool send_due = now >= gw->next_state_us || now >= gw->next_telemetry_us;
+  hycol_can_frame f;
+  const bool read = !(send_due && gw->host_rx_last) && receive_frame(gw, b, gw->config->host_bus, &f) &&
+                    receive_host(gw, &f, now);
+  gw->host_rx_last = read;
+  return read;
 }
 
 /* ---------------------------------------------------- freshness and model */
@@ -197,21 +220,23 @@ static void receive_all(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
 /* One pass over the joints: the freshness of each state and command for
  * this tick, the timeouts that trip an armed gateway, and the extrapolated
  * state q + v·age (age capped) the model runs on. */
-static void update_joints(hycol_gateway* gw, uint64_t now) {
+static void update_joints(hycol_gateway* gw, uint64_t now64) {
   const hycol_gw_config* c = gw->config;
-  const uint32_t joints = c->motor_count, max_age = c->max_extrapolation_us;
-  const uint64_t reply_timeout = c->reply_timeout_us;
+  const uint32_t joints = c->motor_count, max_age = c->max_extrapolation_us, reply_timeout = c->reply_timeout_us;
+  const uint32_t now = (uint32_t)now64;
   bool reply_lost = false, all_seen = true;
   for (uint32_t j = 0; j < joints; ++j) {
     hycol_gw_joint_state* s = &gw->joint[j];
-    const uint64_t age = now - s->time_us;
-    if (s->seen && age <= reply_timeout) {
-      const uint32_t a = (uint32_t)age < max_age ? (uint32_t)age : max_age; /* age <= reply_timeout: 32 bits */
+    /* The low 32 bits (71 minutes): stale latches long before an age could wrap. */
+    const uint32_t age = now - (uint32_t)s->time_us;
+    if (!s->stale && age <= reply_timeout) {
+      const uint32_t a = age < max_age ? age : max_age;
       gw->state_ok[j] = true;
       gw->q_hat[j] = s->q + s->v * ((float)a * 1e-6f);
       gw->v_hat[j] = s->v;
       if (s->fresh_ticks < 0xFFFFFFFFu) ++s->fresh_ticks;
     } else {
+      s->stale = true;
       gw->state_ok[j] = false;
       gw->q_hat[j] = s->q;
       gw->v_hat[j] = 0.0f;
@@ -232,10 +257,12 @@ static void evaluate_model(hycol_gateway* gw) {
   const uint32_t joints = gw->config->motor_count;
   gw->model_evaluated = gw->all_seen && hycol_evaluate_f32(gw->model, &gw->data, gw->q_hat, gw->v_hat) == HYCOL_OK;
   if (gw->all_seen && !gw->model_evaluated) fault(gw, HYCOL_GW_FAULT_MODEL);
-  for (uint32_t j = 0; j < joints; ++j) {
-    const float tau = gw->data.tau[j];
-    gw->tau_safety[j] = gw->model_evaluated && !gw->safety_off && is_finite(tau) ? tau : 0.0f;
-  }
+  /* The model saturates its torques (finite, within HYCOL_TAU_MAX), and
+   * command_for clamps the sum again: a copy, not a check per joint. */
+  if (gw->model_evaluated && !gw->safety_off)
+    memcpy(gw->tau_safety, gw->data.tau, joints * sizeof gw->tau_safety[0]);
+  else
+    memset(gw->tau_safety, 0, joints * sizeof gw->tau_safety[0]);
 }
 
 /* ------------------------------------------------------------ state machine */
@@ -374,34 +401,57 @@ static void send(hycol_gateway* gw, const hycol_board* b, uint8_t bus, const hyc
   }
 }
 
-/* At most one motor frame per bus and tick: the motors of a bus take turns,
- * each when its period (the bus plan's) has elapsed. */
-static void send_motors(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
+/* Each motor's first command is due at its phase: the motors of a bus
+ * spread evenly over their period (a bus never gets two exchanges at once
+ * while it has time for them apart), the buses one tick apart. Periods and
+ * phases are whole ticks (hycol busplan). */
+static void start_schedule(hycol_gateway* gw, uint32_t now) {
   const hycol_gw_config* c = gw->config;
+  uint32_t bus_rank = 0;
   for (uint8_t bus = 0; bus < c->bus_count; ++bus) {
-    if (bus == c->host_bus) continue;
     const uint32_t count = gw->bus_motor_count[bus];
-    uint32_t slot = gw->next_slot[bus];
-    for (uint32_t k = 0; k < count; ++k, slot = slot + 1u < count ? slot + 1u : 0u) {
-      const uint32_t m = gw->bus_motor[bus][slot];
-      if (gw->next_send_us[m] > now) continue;
-      const joint_command jc = command_for(gw, m);
-      hycol_can_frame f;
-      const hycol_can_frame* out =
-          c->motors[m].protocol == HYCOL_GW_MIT ? encode_mit(gw, m, &jc, &f) : encode_moteus(gw, m, &jc, &f);
-      if (out == NULL) {
-        /* Every value was checked or clamped: an encoder error is a bug or
-         * corrupt configuration, and the motor gets nothing rather than a guess. */
-        fault(gw, HYCOL_GW_FAULT_MODEL);
-      } else {
-        gw->tau_sent[c->motors[m].joint] = jc.stop ? 0.0f : jc.tau;
-        send(gw, b, bus, out);
-      }
-      gw->next_send_us[m] = now + c->motors[m].period_us;
-      gw->next_slot[bus] = (uint8_t)(slot + 1u < count ? slot + 1u : 0u);
-      break;
+    if (bus == c->host_bus || count == 0u) continue;
+    for (uint32_t k = 0; k < count; ++k) {
+      const uint32_t m = gw->bus_motor[bus][k];
+      const uint32_t period_ticks = c->motors[m].period_us / c->tick_us; /* >= 1 (hycol_gw_config_check) */
+      gw->next_send_us[m] = now + ((k * period_ticks) / count + bus_rank) % period_ticks * c->tick_us;
+    }
+    ++bus_rank;
+  }
+  gw->schedule_started = true;
+}
+
+/* One motor command per tick, on its bus: of the motors due, the one due
+ * longest (first come, first served). The motors' rates sum to at most one
+ * command per tick (hycol_gw_config_check), so no motor waits for more than
+ * the others' commands that were due before it, and each keeps its phase. */
+static void send_motor(hycol_gateway* gw, const hycol_board* b, uint32_t now) {
+  const hycol_gw_config* c = gw->config;
+  uint32_t m = HYCOL_GW_MAX_MOTORS, longest = 0u;
+  for (uint32_t k = 0; k < c->motor_count; ++k) {
+    const uint32_t late = now - gw->next_send_us[k]; /* modulo 2^32: negative, not yet due */
+    if ((int32_t)late >= 0 && (m == HYCOL_GW_MAX_MOTORS || late > longest)) {
+      m = k;
+      longest = late;
     }
   }
+  if (m == HYCOL_GW_MAX_MOTORS) return;
+  const hycol_gw_motor* mo = &c->motors[m];
+  const joint_command jc = command_for(gw, m);
+  hycol_can_frame f;
+  const hycol_can_frame* out = mo->protocol == HYCOL_GW_MIT ? encode_mit(gw, m, &jc, &f) : encode_moteus(gw, m, &jc, &f);
+  if (out == NULL) {
+    /* Every value was checked or clamped: an encoder error is a bug or
+     * corrupt configuration, and the motor gets nothing rather than a guess. */
+    fault(gw, HYCOL_GW_FAULT_MODEL);
+  } else {
+    gw->tau_sent[mo->joint] = jc.stop ? 0.0f : jc.tau;
+    send(gw, b, mo->bus, out);
+  }
+  gw->next_send_us[m] += mo->period_us;
+  /* More than a period behind (the clock jumped, ticks were lost): start
+   * again from now rather than send back to back. */
+  if ((int32_t)(now - gw->next_send_us[m]) >= 0) gw->next_send_us[m] = now + mo->period_us;
 }
 
 /* True when it sent a frame. Written straight into the frame: no state
@@ -473,15 +523,18 @@ void hycol_gw_tick(hycol_gateway* gw, const hycol_board* b) {
   if (gw->ticks > 0u && now - gw->last_tick_us > 2u * (uint64_t)gw->config->tick_us) ++gw->deadline_misses;
   gw->last_tick_us = now;
   ++gw->ticks;
-  receive_all(gw, b, now);
+  if (!gw->schedule_started) start_schedule(gw, (uint32_t)now);
+  receive_motors(gw, b, now);
+  const bool host_read = receive_host_bus(gw, b, now);
   update_joints(gw, now);
   evaluate_model(gw);
   step_state(gw);
-  send_motors(gw, b, now);
-  /* One frame on the host bus per tick: a 64-byte FD frame takes longer
-   * than a tick (about 140 µs at 1 / 5 Mbit/s), so a second would only queue.
-   * Telemetry waits for a tick without a state frame. */
-  if (!send_host_state(gw, b, now)) send_telemetry(gw, b, now);
+  send_motor(gw, b, (uint32_t)now);
+  /* One frame on the host bus per tick (receive_host_bus): a 64-byte FD
+   * frame takes longer than a tick (about 140 µs at 1 / 5 Mbit/s), so a
+   * second would only queue. Telemetry waits for a tick without a state
+   * frame. */
+  if (!host_read && !send_host_state(gw, b, now)) send_telemetry(gw, b, now);
   b->fault_output(b->context, gw->state != HYCOL_GW_ARMED);
   b->watchdog_kick(b->context);
 }

@@ -39,6 +39,10 @@ int32_t hycol_gw_config_check(const hycol_gw_config* c, uint32_t joint_count) {
     if (!bus_ok(&c->buses[b])) return HYCOL_GW_ERR_CONFIG;
   if (c->buses[c->host_bus].fd != 1u) return HYCOL_GW_ERR_CONFIG;
   uint32_t joints_seen = 0;
+  /* Commands per tick in millionths, each rounded down: twelve motors at
+   * exactly one command per tick in all (period 12 ticks) pass, and the
+   * most the rounding can hide is a millionth per motor. */
+  uint64_t commands_ppm = 0;
   for (uint32_t m = 0; m < c->motor_count; ++m) {
     const hycol_gw_motor* mo = &c->motors[m];
     if (!motor_ok(c, mo, joint_count) || (joints_seen & (1u << mo->joint)) != 0u) return HYCOL_GW_ERR_CONFIG;
@@ -47,7 +51,11 @@ int32_t hycol_gw_config_check(const hycol_gw_config* c, uint32_t joint_count) {
       if (c->motors[k].bus == mo->bus && c->motors[k].id == mo->id) return HYCOL_GW_ERR_CONFIG;
     /* The servo's watchdog, four reply timeouts, is an int16 of ms (±32.767 s). */
     if (mo->protocol == HYCOL_GW_MOTEUS && c->reply_timeout_us > 8191750u) return HYCOL_GW_ERR_CONFIG;
+    commands_ppm += (uint64_t)c->tick_us * 1000000u / mo->period_us;
   }
+  /* The gateway sends one motor command per tick (docs/gateway.md, "Work
+   * per tick"): the motors' rates sum to at most the tick rate. */
+  if (commands_ppm > 1000000u) return HYCOL_GW_ERR_CONFIG;
   return 0;
 }
 

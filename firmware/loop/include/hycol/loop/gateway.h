@@ -3,11 +3,12 @@
  * CAN (MIT mode or moteus, hycol/can/), with the hybrid collision model
  * (hycol/model.h) adding τ_safety to every relayed command.
  *
- * Each tick (100 µs): read what every bus has (bounded), update joint states
- * and the host command, check every timeout, extrapolate the state
- * (q + v·age), evaluate the model, run the state machine, send each bus's
- * next due motor command, the host state frames and telemetry when due, kick
- * the watchdog. Configuration (hycol_gw_config) is constant; everything that
+ * Each tick (100 µs): read one frame per bus, update joint states and the
+ * host command, check every timeout, extrapolate the state (q + v·age),
+ * evaluate the model, run the state machine, send the most overdue motor
+ * command (one per tick, on its bus), a host state or telemetry frame when
+ * due and no host frame was read, kick the watchdog. The work per tick is
+ * bounded by design, not by what arrives (docs/gateway.md, "Work per tick"). Configuration (hycol_gw_config) is constant; everything that
  * changes is in hycol_gateway (model and data kept apart, as in the model
  * library). No heap, no recursion, every loop bounded by a capacity.
  *
@@ -46,7 +47,11 @@
 extern "C" {
 #endif
 
-#define HYCOL_GW_RX_PER_TICK 8 /* frames read per bus and tick: bounds the tick */
+/* Frames read per bus and tick. A motor bus carries fewer replies than
+ * there are ticks (one command per tick, hycol busplan), the host bus less
+ * than one 64-byte frame per tick: the controller's receive FIFO keeps the
+ * rest for the next tick, and a tick's work stays bounded whatever arrives. */
+#define HYCOL_GW_RX_PER_TICK 1
 /* The resolutions of the gateway's moteus position command (hycol busplan
  * counts its frame from the same initialiser): int32 position and velocity
  * (±21,474 rev, ±21,474 rev/s), int16 feed-forward (±327 N·m), kp and kd
@@ -75,6 +80,8 @@ typedef struct {
   float q, v, tau;       /* joint side, last reply */
   uint64_t time_us;      /* when it arrived */
   bool seen;             /* at least one reply since boot */
+  bool stale;            /* no reply yet, or none within reply_timeout_us (the tick's ages are 32-bit
+                            differences: a wrapped one never looks fresh) */
   uint32_t fresh_ticks;  /* consecutive ticks with a fresh state */
 } hycol_gw_joint_state;
 
@@ -112,16 +119,17 @@ typedef struct {
   bool model_evaluated; /* this tick: every joint had been heard from and the model ran */
   bool safety_off;      /* hycol_gw_set_safety_torque(gw, false): τ_safety not added */
   float tau_sent[HYCOL_MAX_JOINTS];   /* joint side, last command sent */
-  uint64_t next_send_us[HYCOL_GW_MAX_MOTORS];
+  uint32_t next_send_us[HYCOL_GW_MAX_MOTORS]; /* when the motor's next command is due (low 32 bits) */
+  bool schedule_started; /* the motors' phases set (first tick) */
+  bool host_rx_last;     /* the last tick's host-bus work was a command frame read */
   /* Per tick, from the clock read at its start (update_joints): */
   bool state_ok[HYCOL_MAX_JOINTS];     /* seen, and no older than reply_timeout_us */
   bool host_fresh; /* every joint commanded, the oldest command no older than host_timeout_us */
   bool all_seen;                       /* every joint has been heard from since boot */
   /* Per bus, from the configuration (init): its motors in configuration
-   * order, and whose turn it is. */
+   * order. */
   uint8_t bus_motor[HYCOL_GW_MAX_BUSES][HYCOL_GW_MAX_MOTORS];
   uint8_t bus_motor_count[HYCOL_GW_MAX_BUSES];
-  uint8_t next_slot[HYCOL_GW_MAX_BUSES]; /* round robin per bus */
   uint8_t motor_by_id[HYCOL_GW_MAX_BUSES][256]; /* the motor with that id on that bus; 0xFF: none */
   hycol_gw_motor_factors factors[HYCOL_GW_MAX_MOTORS];
   bool motor_mode[HYCOL_GW_MAX_MOTORS];  /* MIT: motor mode entered */

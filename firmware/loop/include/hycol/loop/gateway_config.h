@@ -74,8 +74,9 @@ typedef struct {
 #define HYCOL_GW_ERR_HASH (-4) /* content_hash is not the model's: tables and configuration of different generations */
 
 /* Counts, indices and ranges: a joint per motor of a model with joint_count
- * joints, ids unique per bus, the host bus FD, periods not below the tick,
- * every float finite. 0 or HYCOL_GW_ERR_ARGUMENT / HYCOL_GW_ERR_CONFIG. */
+ * joints, ids unique per bus, the host bus FD, periods not below the tick
+ * and the motors' rates summing to at most one command per tick, every
+ * float finite. 0 or HYCOL_GW_ERR_ARGUMENT / HYCOL_GW_ERR_CONFIG. */
 int32_t hycol_gw_config_check(const hycol_gw_config* config, uint32_t joint_count);
 
 /* CRC-32 (the zlib crc32, as the model tables') of the configuration's
