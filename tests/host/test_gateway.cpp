@@ -608,7 +608,7 @@ TEST(HostLink, StateFrameInPlaceIsTheEncodedOne) {
   EXPECT_NEAR(d.joint[0].q, 0.1234f, HYCOL_HOST_Q_LSB / 2);
   EXPECT_NEAR(d.joint[1].q, -32767 * HYCOL_HOST_Q_LSB, 1e-6f);  // saturated, not the NaN count
   EXPECT_TRUE(std::isnan(d.joint[2].q));
-  EXPECT_NEAR(d.joint[4].q, -0.0002f, 1e-7f);  // -0.55 counts rounds away from zero
+  EXPECT_NEAR(d.joint[4].q, -0.0002f, 1e-7f);  // -0.55 counts: the nearest, -1
   EXPECT_NEAR(d.joint[0].v, -32767 * HYCOL_HOST_V_LSB, 1e-4f);  // -140 rad/s saturates
   EXPECT_NEAR(d.joint[3].v, 32767 * HYCOL_HOST_V_LSB, 1e-4f);  // +70 too
   EXPECT_EQ(d.joint[2].v, 0.0f);

@@ -111,6 +111,7 @@ static void store_state(hycol_gateway* gw, uint32_t m, float q_m, float v_m, flo
   s->q = q;
   s->v = v;
   s->tau = tau;
+  if (s->stale) s->fresh_since_us = now;
   s->time_us = now;
   s->seen = true;
   s->stale = false;
@@ -234,13 +235,11 @@ static void update_joints(hycol_gateway* gw, uint64_t now64) {
       gw->state_ok[j] = true;
       gw->q_hat[j] = s->q + s->v * ((float)a * 1e-6f);
       gw->v_hat[j] = s->v;
-      if (s->fresh_ticks < 0xFFFFFFFFu) ++s->fresh_ticks;
     } else {
       s->stale = true;
       gw->state_ok[j] = false;
       gw->q_hat[j] = s->q;
       gw->v_hat[j] = 0.0f;
-      s->fresh_ticks = 0;
       reply_lost = true;
       all_seen = all_seen && s->seen;
     }
@@ -267,14 +266,18 @@ static void evaluate_model(hycol_gateway* gw) {
 
 /* ------------------------------------------------------------ state machine */
 
-static bool ready_to_arm(const hycol_gateway* gw) {
+/* No fault latched, the host stream fresh, and every joint's state fresh
+ * without a gap for rearm_ticks ticks. */
+static bool ready_to_arm(const hycol_gateway* gw, uint64_t now) {
+  const hycol_gw_config* c = gw->config;
   if (gw->latched != 0u || !gw->host_fresh) return false;
-  for (uint32_t j = 0; j < gw->config->motor_count; ++j)
-    if (gw->joint[j].fresh_ticks < gw->config->rearm_ticks) return false;
+  const uint64_t needed = (uint64_t)c->rearm_ticks * c->tick_us;
+  for (uint32_t j = 0; j < c->motor_count; ++j)
+    if (!gw->state_ok[j] || now - gw->joint[j].fresh_since_us < needed) return false;
   return true;
 }
 
-static void step_state(hycol_gateway* gw) {
+static void step_state(hycol_gateway* gw, uint64_t now) {
   const uint8_t flags = gw->pending_flags;
   gw->pending_flags = 0;
   switch (gw->state) {
@@ -287,7 +290,7 @@ static void step_state(hycol_gateway* gw) {
       }
       break;
     case HYCOL_GW_WAIT_DRIVERS:
-      if ((flags & HYCOL_HOST_ARM) != 0u && ready_to_arm(gw)) gw->state = HYCOL_GW_ARMED;
+      if ((flags & HYCOL_HOST_ARM) != 0u && ready_to_arm(gw, now)) gw->state = HYCOL_GW_ARMED;
       break;
     case HYCOL_GW_ARMED:
       break;
@@ -296,7 +299,7 @@ static void step_state(hycol_gateway* gw) {
        * while their cause lasts (they are checked only when armed, so the
        * re-arm condition below checks freshness itself). */
       if ((flags & HYCOL_HOST_CLEAR_FAULTS) != 0u) gw->latched &= HYCOL_GW_FAULT_TABLES;
-      if ((flags & HYCOL_HOST_ARM) != 0u && ready_to_arm(gw)) gw->state = HYCOL_GW_ARMED;
+      if ((flags & HYCOL_HOST_ARM) != 0u && ready_to_arm(gw, now)) gw->state = HYCOL_GW_ARMED;
       break;
     default:
       gw->state = HYCOL_GW_SAFE;
@@ -427,10 +430,11 @@ static void start_schedule(hycol_gateway* gw, uint32_t now) {
  * the others' commands that were due before it, and each keeps its phase. */
 static void send_motor(hycol_gateway* gw, const hycol_board* b, uint32_t now) {
   const hycol_gw_config* c = gw->config;
-  uint32_t m = HYCOL_GW_MAX_MOTORS, longest = 0u;
+  uint32_t m = HYCOL_GW_MAX_MOTORS;
+  int32_t longest = -1;
   for (uint32_t k = 0; k < c->motor_count; ++k) {
-    const uint32_t late = now - gw->next_send_us[k]; /* modulo 2^32: negative, not yet due */
-    if ((int32_t)late >= 0 && (m == HYCOL_GW_MAX_MOTORS || late > longest)) {
+    const int32_t late = (int32_t)(now - gw->next_send_us[k]); /* modulo 2^32: negative, not yet due */
+    if (late > longest) {
       m = k;
       longest = late;
     }
@@ -528,7 +532,7 @@ void hycol_gw_tick(hycol_gateway* gw, const hycol_board* b) {
   const bool host_read = receive_host_bus(gw, b, now);
   update_joints(gw, now);
   evaluate_model(gw);
-  step_state(gw);
+  step_state(gw, now);
   send_motor(gw, b, (uint32_t)now);
   /* One frame on the host bus per tick (receive_host_bus): a 64-byte FD
    * frame takes longer than a tick (about 140 µs at 1 / 5 Mbit/s), so a

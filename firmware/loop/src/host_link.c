@@ -39,52 +39,57 @@ static int32_t to_count(float x, float lsb, int16_t* out) {
 /* Saturating count for reports: NaN becomes the "no value" count. A
  * multiplication by the counts per unit, not a division by the LSB: VDIV
  * costs 14 cycles on a Cortex-M4F and this runs for every joint of every
- * state frame. */
-static int16_t to_count_saturated(float x, float per_unit) {
+ * state frame. The nearest count is floor(c + 1/2), taken as a truncation
+ * of a positive number (c + 32768.5 > 0 inside the range): one add and one
+ * conversion, no branch on the sign. Halves round up (-2.5 counts: -2). */
+static uint16_t to_count_saturated(float x, float per_unit) {
   const float c = x * per_unit;
-  if (fabsf(c) < 32767.0f) return (int16_t)(c < 0.0f ? c - 0.5f : c + 0.5f); /* the common case first */
-  if (x != x) return (int16_t)HYCOL_HOST_NO_VALUE;
-  return c > 0.0f ? 32767 : -32767;
+  if (__builtin_expect(fabsf(c) < 32767.0f, 1)) return (uint16_t)((int32_t)(c + 32768.5f) - 32768);
+  if (x != x) return (uint16_t)HYCOL_HOST_NO_VALUE;
+  return c > 0.0f ? 32767u : (uint16_t)-32767;
 }
 
-/* The frame's 16-bit counts, in the frame's byte order (little-endian).
- * One block copy on a little-endian core (the gateway decodes a host frame
- * every tick), byte by byte elsewhere. */
-static void get_counts(const uint8_t* p, uint32_t n, int16_t* out) {
+/* The count at p, in the frame's byte order (little-endian): one halfword
+ * load on a little-endian core (the gateway decodes a host frame every other
+ * tick), byte by byte elsewhere. */
+static int16_t count_at(const uint8_t* p) {
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  for (uint32_t i = 0; i < n; ++i) memcpy(&out[i], p + 2u * i, 2u); /* one halfword load each */
+  int16_t n;
+  memcpy(&n, p, sizeof n);
+  return n;
 #else
-  for (uint32_t i = 0; i < n; ++i) out[i] = get_i16(p + 2u * i);
+  return get_i16(p);
 #endif
 }
 
 /* Checks the frame and every count before anything is written: 0x8000
- * ("no value") anywhere, a negative gain (0x8000 included). */
-static int32_t check_command(const hycol_can_frame* frame, uint8_t joint_count, int16_t* n) {
+ * ("no value") in a position, velocity or torque, a negative gain (0x8000
+ * included). */
+static int32_t check_command(const hycol_can_frame* frame, uint8_t joint_count) {
   if (frame->len != HYCOL_CAN_MAX_LEN || (frame->flags & HYCOL_CAN_FD) == 0u) return HYCOL_CAN_ERR_LENGTH;
   const uint8_t* d = frame->data;
   const uint8_t first = d[0], count = d[3];
   if (count == 0u || count > HYCOL_HOST_JOINTS_PER_FRAME || (uint32_t)first + count > joint_count)
     return HYCOL_CAN_ERR_RANGE;
-  const uint32_t values = 5u * count;
-  get_counts(d + COMMAND_HEADER, values, n);
-  for (uint32_t i = 0; i < values; i += 5u) {
-    if (n[i] == HYCOL_HOST_NO_VALUE || n[i + 1u] == HYCOL_HOST_NO_VALUE || n[i + 2u] < 0 || n[i + 3u] < 0 ||
-        n[i + 4u] == HYCOL_HOST_NO_VALUE)
+  for (uint32_t k = 0; k < count; ++k) {
+    const uint8_t* c = d + COMMAND_HEADER + COMMAND_STRIDE * k;
+    if (count_at(c) == HYCOL_HOST_NO_VALUE || count_at(c + 2) == HYCOL_HOST_NO_VALUE || count_at(c + 4) < 0 ||
+        count_at(c + 6) < 0 || count_at(c + 8) == HYCOL_HOST_NO_VALUE)
       return HYCOL_CAN_ERR_RANGE;
   }
   return HYCOL_CAN_OK;
 }
 
-static void put_joints(const int16_t* n, uint32_t count, hycol_host_joint_command* out) {
+/* The counts of a checked frame into joint commands. */
+static void put_joints(const uint8_t* d, uint32_t count, hycol_host_joint_command* out) {
   for (uint32_t k = 0; k < count; ++k) {
-    const int16_t* c = n + 5u * k;
+    const uint8_t* c = d + COMMAND_HEADER + COMMAND_STRIDE * k;
     hycol_host_joint_command* j = &out[k];
-    j->q = (float)c[0] * HYCOL_HOST_Q_LSB;
-    j->v = (float)c[1] * HYCOL_HOST_V_LSB;
-    j->kp = (float)c[2] * HYCOL_HOST_KP_LSB;
-    j->kd = (float)c[3] * HYCOL_HOST_KD_LSB;
-    j->tau = (float)c[4] * HYCOL_HOST_TAU_LSB;
+    j->q = (float)count_at(c) * HYCOL_HOST_Q_LSB;
+    j->v = (float)count_at(c + 2) * HYCOL_HOST_V_LSB;
+    j->kp = (float)count_at(c + 4) * HYCOL_HOST_KP_LSB;
+    j->kd = (float)count_at(c + 6) * HYCOL_HOST_KD_LSB;
+    j->tau = (float)count_at(c + 8) * HYCOL_HOST_TAU_LSB;
   }
 }
 
@@ -97,8 +102,7 @@ static void put_header(const uint8_t* d, hycol_host_command_header* h) {
 
 int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_count, hycol_host_command* out) {
   if (frame == NULL || out == NULL) return HYCOL_CAN_ERR_ARGUMENT;
-  int16_t n[HYCOL_HOST_JOINTS_PER_FRAME * 5u];
-  const int32_t rc = check_command(frame, joint_count, n);
+  const int32_t rc = check_command(frame, joint_count);
   if (rc != HYCOL_CAN_OK) return rc;
   hycol_host_command_header h;
   put_header(frame->data, &h);
@@ -106,7 +110,7 @@ int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_co
   out->count = h.count;
   out->sequence = h.sequence;
   out->flags = h.flags;
-  put_joints(n, h.count, out->joint);
+  put_joints(frame->data, h.count, out->joint);
   for (uint32_t k = h.count; k < HYCOL_HOST_JOINTS_PER_FRAME; ++k) {
     hycol_host_joint_command* j = &out->joint[k];
     j->q = j->v = j->kp = j->kd = j->tau = 0.0f;
@@ -117,11 +121,10 @@ int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_co
 int32_t hycol_host_decode_command_into(const hycol_can_frame* frame, uint8_t joint_count,
                                        hycol_host_command_header* header, hycol_host_joint_command* joints) {
   if (frame == NULL || header == NULL || joints == NULL) return HYCOL_CAN_ERR_ARGUMENT;
-  int16_t n[HYCOL_HOST_JOINTS_PER_FRAME * 5u];
-  const int32_t rc = check_command(frame, joint_count, n);
+  const int32_t rc = check_command(frame, joint_count);
   if (rc != HYCOL_CAN_OK) return rc;
   put_header(frame->data, header);
-  put_joints(n, header->count, joints + header->first);
+  put_joints(frame->data, header->count, joints + header->first);
   return HYCOL_CAN_OK;
 }
 
@@ -175,14 +178,16 @@ void hycol_host_state_joint(hycol_can_frame* out, uint32_t k, float q, float v, 
   if (k >= HYCOL_HOST_JOINTS_PER_FRAME) return;
   uint8_t* p = out->data + STATE_HEADER + STATE_STRIDE * k;
   const uint32_t age = age_us / 10u;
-  const uint16_t n[4] = {(uint16_t)to_count_saturated(q, 1.0f / HYCOL_HOST_Q_LSB),
-                         (uint16_t)to_count_saturated(v, 1.0f / HYCOL_HOST_V_LSB),
-                         (uint16_t)to_count_saturated(tau, 1.0f / HYCOL_HOST_TAU_LSB),
-                         (uint16_t)(age > 0xFFFFu ? 0xFFFFu : age)};
+  const uint32_t w0 = (uint32_t)to_count_saturated(q, 1.0f / HYCOL_HOST_Q_LSB) |
+                      ((uint32_t)to_count_saturated(v, 1.0f / HYCOL_HOST_V_LSB) << 16);
+  const uint32_t w1 = (uint32_t)to_count_saturated(tau, 1.0f / HYCOL_HOST_TAU_LSB) |
+                      ((age > 0xFFFFu ? 0xFFFFu : age) << 16);
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  memcpy(p, n, sizeof n); /* the frame's byte order is the core's */
+  memcpy(p, &w0, 4u); /* the frame's byte order is the core's: two word stores */
+  memcpy(p + 4, &w1, 4u);
 #else
-  for (uint32_t i = 0; i < 4u; ++i) put_u16(p + 2u * i, n[i]);
+  put_u32(p, w0);
+  put_u32(p + 4, w1);
 #endif
 }
 

@@ -82,7 +82,7 @@ typedef struct {
   bool seen;             /* at least one reply since boot */
   bool stale;            /* no reply yet, or none within reply_timeout_us (the tick's ages are 32-bit
                             differences: a wrapped one never looks fresh) */
-  uint32_t fresh_ticks;  /* consecutive ticks with a fresh state */
+  uint64_t fresh_since_us; /* the first reply after it was stale: fresh without a gap since */
 } hycol_gw_joint_state;
 
 /* Per motor, from its configuration (init): joint-side values times
