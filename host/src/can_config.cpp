@@ -793,21 +793,34 @@ CanPlan plan_can_buses(const CanConfig& can) {
       bp.load_unstuffed += p.rate_hz * p.exchange_s;
       bp.frames_per_second += 2 * p.rate_hz;
     }
-    // A joint state ages up to a period, plus the wait for the bus (at worst
-    // a round of the others' exchanges, its own included) and a tick: a
-    // shorter freshness timeout would trip between two replies.
+    // A joint state ages up to a period, plus the wait for the gateway's
+    // command slot (the others due before it), the wait for the bus (at
+    // worst a round of the others' exchanges, its own included) and a tick:
+    // a shorter freshness timeout would trip between two replies.
+    const std::uint32_t wait_us = static_cast<std::uint32_t>(can.motors.size() - 1) * kGatewayTickUs;
     for (std::size_t i : bp.motors) {
       const CanMotorPlan& p = plan.motors[i];
-      const double age_us = p.period_us + bp.round_stuffed_s * 1e6 + kGatewayTickUs;
+      const double age_us = p.period_us + wait_us + bp.round_stuffed_s * 1e6 + kGatewayTickUs;
       if (can.driver_reply_us < age_us)
         r.fail_at(can.driver_reply_line, "can.timeouts.driver_reply_us",
                   num(can.driver_reply_us) + " µs is shorter than " + motor_key(i) +
                       "'s state can age between two replies (" + "period " + std::to_string(p.period_us) +
-                      " µs + round of bus " + bus.name + " " + num(bp.round_stuffed_s * 1e6) + " µs + tick " +
+                      " µs + wait for the command slot " + std::to_string(wait_us) + " µs + round of bus " +
+                      bus.name + " " + num(bp.round_stuffed_s * 1e6) + " µs + tick " +
                       std::to_string(kGatewayTickUs) + " µs = " + num(age_us) + " µs)");
     }
     plan.buses.push_back(bp);
   }
+  // One motor command per tick across the buses (gateway.c's send_motor);
+  // the firmware refuses a configuration beyond it (hycol_gw_config_check).
+  plan.command_wait_us = static_cast<std::uint32_t>(can.motors.size() - 1) * kGatewayTickUs;
+  for (const CanMotorPlan& p : plan.motors) plan.commands_per_tick += double(kGatewayTickUs) / p.period_us;
+  if (plan.commands_per_tick > 1 + 1e-9)
+    r.fail_at(can.motors_line, "can.motors",
+              "the motors' rates need " + num(plan.commands_per_tick * 1e6 / kGatewayTickUs) +
+                  " commands per second in all; the gateway sends one motor command per " +
+                  std::to_string(kGatewayTickUs) + " µs tick (" + num(1e6 / kGatewayTickUs) +
+                  " per second): lower the buses' load_budget or set rate_hz");
   return plan;
 }
 

@@ -626,11 +626,26 @@ TEST(CanConfigErrors, JointsAgainstTheModelExitTwo) {
       {replace(text, hr_kfe, ""), {"can.motors: no motor for actuated joint HR_KFE"}},
       {replace(text, "{joint: FL_HFE, bus: can0", "{joint: FL_HFE, bus: can9"),
        {"can.motors[1].bus: 'can9' is not a bus"}},
-      // A state ages up to its period (1900 us), a round of the bus (1500 us)
-      // and a tick (100 us) between replies: 3500 us.
-      {replace(text, "driver_reply_us: 5000", "driver_reply_us: 3000"),
-       {"can.timeouts.driver_reply_us: 3000 µs is shorter than can.motors[0]'s state can age between two replies",
-        "period 1900 µs + round of bus can0 1500 µs + tick 100 µs = 3500 µs"}},
+      // A state ages up to its period (1900 us), the wait for the gateway's
+      // command slot (11 other motors, 1100 us), a round of the bus (1500 us)
+      // and a tick (100 us) between replies: 4600 us.
+      {replace(text, "driver_reply_us: 5000", "driver_reply_us: 4000"),
+       {"can.timeouts.driver_reply_us: 4000 µs is shorter than can.motors[0]'s state can age between two replies",
+        "period 1900 µs + wait for the command slot 1100 µs + round of bus can0 1500 µs + tick 100 µs = 4600 µs"}},
+      // Three buses of four motors at 100 %: a round of 1000 us, every motor
+      // at 1 kHz, 12,000 commands per second: more than one per tick.
+      {[&] {
+         std::string t = replace(text, "{name: can0, bitrate: 1000000, load_budget: 0.8}",
+                                 "{name: can0, bitrate: 1000000, load_budget: 1.0}");
+         t = replace(t, "{name: can1, bitrate: 1000000, load_budget: 0.8}",
+                     "{name: can1, bitrate: 1000000, load_budget: 1.0}\n  - {name: can2, bitrate: 1000000, load_budget: 1.0}");
+         t = replace(t, "{joint: FR_HFE, bus: can0", "{joint: FR_HFE, bus: can2");
+         t = replace(t, "{joint: FR_KFE, bus: can0", "{joint: FR_KFE, bus: can2");
+         t = replace(t, "{joint: HR_HFE, bus: can1, id: 5", "{joint: HR_HFE, bus: can2, id: 7");
+         return replace(t, "{joint: HR_KFE, bus: can1, id: 6", "{joint: HR_KFE, bus: can2, id: 8");
+       }(),
+       {"can.motors: the motors' rates need 12000 commands per second in all; the gateway sends one motor command "
+        "per 100 µs tick (10000 per second)"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.fragments[0]);

@@ -214,10 +214,25 @@ static void host_stream(uint32_t tick, uint32_t period_ticks, uint8_t flags) {
   if (first < CONFIG.motor_count) host_command((uint8_t)first, flags);
 }
 
+/* The host bus's work in a tick (one at most): what the worst tick did. */
+enum { HOST_NONE, HOST_READ, HOST_STATE, HOST_TELEMETRY, HOST_KINDS };
+static const char* const kHostWork[HOST_KINDS] = {"none", "command-read", "state-sent", "telemetry-sent"};
+
 typedef struct {
   uint64_t loop_sum, tick_sum, model_sum;
   uint32_t loop_max, tick_max, model_max, ticks;
+  uint32_t loop_max_by_host[HOST_KINDS];
 } stats;
+
+static uint32_t host_work(void) {
+  const hycol_gw_config* c = &CONFIG;
+  if (gw.host_rx_last) return HOST_READ;
+  for (uint32_t k = 0; k < world.sent_count[c->host_bus]; ++k) {
+    if (world.sent[c->host_bus][k].id == c->host_state_id) return HOST_STATE;
+    if (world.sent[c->host_bus][k].id == c->telemetry_id) return HOST_TELEMETRY;
+  }
+  return HOST_NONE;
+}
 
 static void measure_tick(stats* s) {
   for (uint32_t bus = 0; bus < HYCOL_GW_MAX_BUSES; ++bus) world.sent_count[bus] = 0u;
@@ -239,6 +254,8 @@ static void measure_tick(stats* s) {
   s->tick_sum += tick;
   s->model_sum += model;
   if (loop > s->loop_max) s->loop_max = loop;
+  const uint32_t kind = host_work();
+  if (loop > s->loop_max_by_host[kind]) s->loop_max_by_host[kind] = loop;
   if (tick > s->tick_max) s->tick_max = tick;
   if (model > s->model_max) s->model_max = model;
   ++s->ticks;
@@ -249,6 +266,9 @@ static void print(const char* phase, const stats* s) {
          STR(HYCOL_BENCH_ROBOT), phase, (unsigned)s->ticks, (unsigned)(s->loop_sum / s->ticks),
          (unsigned)s->loop_max, (unsigned)(s->model_sum / s->ticks), (unsigned)s->model_max,
          (unsigned)(s->tick_sum / s->ticks), (unsigned)s->tick_max, s->loop_max <= LOOP_BUDGET ? "within the budget" : "over the budget");
+  printf("GATEWAY %s %s loop max by the host bus's work:", STR(HYCOL_BENCH_ROBOT), phase);
+  for (uint32_t k = 0; k < HOST_KINDS; ++k) printf(" %s=%u", kHostWork[k], (unsigned)s->loop_max_by_host[k]);
+  printf("\n");
 }
 
 /* Frames a bus can complete within one tick: one more than fit end to end,
@@ -267,10 +287,15 @@ static void run_loaded(stats* s, uint32_t ticks, bool backlog, uint32_t* tick) {
   const hycol_gw_config* c = &CONFIG;
   uint32_t host_half = 0u;
   for (uint32_t k = 0; k < ticks; ++k) {
-    const uint32_t host_frames = backlog ? BACKLOG : frames_per_tick(&c->buses[c->host_bus], 64u, c->tick_us);
+    /* The host bus's work cycles through its kinds, one a tick as the
+     * gateway does it (a command frame read, a state frame or telemetry
+     * sent, nothing), so that the worst of each is measured; the motor
+     * buses are full in every tick. */
+    const uint32_t kind = *tick % 4u;
+    const uint32_t host_frames =
+        kind != 0u ? 0u : backlog ? BACKLOG : frames_per_tick(&c->buses[c->host_bus], 64u, c->tick_us);
     /* The controller's frames, the half the gateway read last time first
-     * turning to the other (the gateway reads one host frame a tick, or sends
-     * one): both halves keep arriving. */
+     * turning to the other: both halves keep arriving. */
     world.rx[c->host_bus].count = 0u;
     for (uint32_t f = 0; f < host_frames; f += 2u) host_commands(0u);
     if (host_half != 0u) {
@@ -290,8 +315,9 @@ static void run_loaded(stats* s, uint32_t ticks, bool backlog, uint32_t* tick) {
         if (reply_of(m, *tick, &r)) push(&world, bus, &r);
       }
     }
-    gw.next_state_us = world.now; /* state frames and telemetry due in this tick */
-    gw.next_telemetry_us = world.now;
+    gw.host_rx_last = false;
+    gw.next_state_us = kind == 1u ? world.now : world.now + c->tick_us;
+    gw.next_telemetry_us = kind == 2u ? world.now : world.now + c->tick_us;
     for (uint32_t m = 0; m < c->motor_count; ++m) gw.next_send_us[m] = world.now; /* every bus sends */
     measure_tick(s);
     if (world.rx[c->host_bus].count < offered) host_half ^= 1u;

@@ -12,7 +12,27 @@
 static float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
 static void put_u32(uint8_t* p, uint32_t v) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  memcpy(p, &v, sizeof v); /* the frame's byte order is the core's: one store */
+#else
   for (uint32_t k = 0; k < 4u; ++k) p[k] = (uint8_t)((v >> (8u * k)) & 0xFFu);
+#endif
+}
+
+/* The pair with the smallest distance among pairs [from, to), or 0xFF when
+ * the range is empty. */
+static uint8_t closest_pair(const float* distance, uint32_t from, uint32_t to, float* best) {
+  if (to > HYCOL_MAX_PAIRS) to = HYCOL_MAX_PAIRS;
+  if (from >= to) return 0xFFu;
+  uint32_t at = from;
+  float d = distance[from];
+  for (uint32_t p = from + 1u; p < to; ++p)
+    if (distance[p] < d) {
+      d = distance[p];
+      at = p;
+    }
+  *best = d;
+  return (uint8_t)at;
 }
 
 static void put_i16(uint8_t* p, float x, float lsb) {
@@ -502,18 +522,11 @@ static void send_telemetry(hycol_gateway* gw, const hycol_board* b, uint64_t now
   put_u32(f.data + 8, gw->ticks);
   put_u32(f.data + 12, gw->deadline_misses);
   const hycol_model_f32* model = gw->model;
-  const uint32_t pairs[2][2] = {{0u, model->capsule_pair_count},
-                                {model->capsule_pair_count,
-                                 (uint32_t)model->capsule_pair_count + model->joint_space_pair_count}};
+  const uint32_t capsules = model->capsule_pair_count, pairs = capsules + model->joint_space_pair_count;
+  const uint32_t bounds[3] = {0u, capsules, pairs};
   for (uint32_t k = 0; k < 2u; ++k) {
     float best = 0.0f;
-    uint8_t at = 0xFFu;
-    for (uint32_t p = pairs[k][0]; p < pairs[k][1] && p < HYCOL_MAX_PAIRS; ++p)
-      if (at == 0xFFu || gw->data.distance[p] < best) {
-        best = gw->data.distance[p];
-        at = (uint8_t)p;
-      }
-    if (!gw->model_evaluated) at = 0xFFu;
+    const uint8_t at = gw->model_evaluated ? closest_pair(gw->data.distance, bounds[k], bounds[k + 1u], &best) : 0xFFu;
     put_i16(f.data + 16 + 4 * k, at == 0xFFu ? __builtin_nanf("") : best, 1e-4f);
     f.data[18 + 4 * k] = at;
   }

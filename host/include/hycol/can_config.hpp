@@ -186,6 +186,12 @@ struct CanPlan {
   std::vector<CanBusPlan> buses;     // in config order
   std::vector<CanMotorPlan> motors;  // in config order
   CanHostPlan host;
+  // The gateway sends one motor command per tick, first come first served
+  // (gateway.c's send_motor): the motors' scheduled rates in commands per
+  // tick (at most 1), and the longest a due command can wait for the others
+  // due before it (every other motor's, one tick each).
+  double commands_per_tick = 0;
+  std::uint32_t command_wait_us = 0;
   // The moteus command as the gateway builds it (hycol_moteus_encode_position
   // with the format of gateway.c's encode_moteus: mode; position, velocity
   // int32; feed-forward torque, kp and kd scales, watchdog int16; the query),

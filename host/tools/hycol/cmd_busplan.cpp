@@ -229,6 +229,10 @@ void print_text(const Robot& robot, const CanConfig& can, const CanPlan& plan) {
                 pct(bp.load_unstuffed).c_str(), bp.frames_per_second);
   }
 
+  std::printf("\ngateway: one motor command per %u µs tick, first come first served: the motors' rates are "
+              "%.0f commands/s, %s of its %.0f; a due command waits at most %u µs for the others\n",
+              kGatewayTickUs, plan.commands_per_tick * 1e6 / kGatewayTickUs, pct(plan.commands_per_tick).c_str(),
+              1e6 / kGatewayTickUs, plan.command_wait_us);
   std::printf("\nmotors\n  %-10s %-6s %4s %-8s %-13s %7s %6s %22s %9s %10s\n", "joint", "bus", "id", "protocol",
               "model", "command", "reply", "exchange µs (stuffed)", "rate Hz", "period µs");
   for (const CanMotorPlan& p : plan.motors) {
