@@ -460,6 +460,17 @@ TEST(Gateway, MalformedHostFramesAreFaultsAndNothingNonFiniteOrBeyondLimitsIsSen
   World w;
   arm(w);
   std::mt19937 rng(3);
+  const auto check_sent = [&] {
+    for (uint8_t bus = 0; bus < 2; ++bus)
+      for (const hycol_can_frame& s : w.last_sent[bus]) {
+        if (is_special(s, 0xFC) || is_special(s, 0xFD)) continue;
+        const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(s.id));
+        ASSERT_NE(mo, nullptr);
+        const MitCommand c = decode_mit_command(mo->mit, s);
+        ASSERT_TRUE(std::isfinite(c.t));
+        ASSERT_LE(std::abs(c.t), mo->torque_limit + 36.0f / 4095.0f);
+      }
+  };
   for (int k = 0; k < 300; ++k) {
     hycol_can_frame f{};
     f.id = w.config.host_command_id;
@@ -477,15 +488,14 @@ TEST(Gateway, MalformedHostFramesAreFaultsAndNothingNonFiniteOrBeyondLimitsIsSen
     w.board.rx[k % 2].push_back(g);
     w.host_flags = (k % 50 == 0) ? (HYCOL_HOST_CLEAR_FAULTS | HYCOL_HOST_ARM) : 0;
     w.tick();
-    for (uint8_t bus = 0; bus < 2; ++bus)
-      for (const hycol_can_frame& s : w.last_sent[bus]) {
-        if (is_special(s, 0xFC) || is_special(s, 0xFD)) continue;
-        const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(s.id));
-        ASSERT_NE(mo, nullptr);
-        const MitCommand c = decode_mit_command(mo->mit, s);
-        ASSERT_TRUE(std::isfinite(c.t));
-        ASSERT_LE(std::abs(c.t), mo->torque_limit + 36.0f / 4095.0f);
-      }
+    check_sent();
+  }
+  // The gateway reads one frame a tick from the motor buses and one from
+  // the host bus: the garbage queued faster than that is read afterwards.
+  w.host_flags = 0;
+  for (int k = 0; k < 2000 && !(w.board.rx[0].empty() && w.board.rx[1].empty() && w.board.rx[kHostBus].empty()); ++k) {
+    w.tick();
+    check_sent();
   }
   EXPECT_GT(w.gw.fault_count[2], 0u) << "host-invalid counted";
   EXPECT_GT(w.gw.frames_received, 600u);
@@ -623,13 +633,37 @@ TEST(Gateway, EveryHostPositionIsInsideTheModelsRange) {
   EXPECT_LT(32767.0f * HYCOL_HOST_V_LSB, HYCOL_MAX_ABS_V);
 }
 
+// The tick works on the clock's low 32 bits (ages, due times): a run across
+// their wrap (71.6 minutes after boot) keeps every rate, timeout and state.
+TEST(Gateway, RunsAcrossTheWrapOfTheClocksLow32Bits) {
+  World w;
+  w.board.now = (uint64_t{1} << 32) - 2000000u;  // 2 s before the wrap
+  arm(w);
+  for (int j = 0; j < 12; ++j) w.host[j] = {0.05f, 0, 5.0f, 0.1f, 0};
+  int ticks = 0, commands = 0;
+  for (; w.board.now < (uint64_t{1} << 32) + 2000000u; ++ticks) {
+    w.tick();
+    commands += static_cast<int>(w.last_sent[0].size() + w.last_sent[1].size());
+    ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED) << "at " << w.board.now << " µs, faults " << w.gw.latched;
+  }
+  EXPECT_EQ(w.gw.latched, 0u);
+  EXPECT_EQ(w.gw.deadline_misses, 0u);
+  // 12 motors every 12 ticks: a command in every tick.
+  EXPECT_EQ(commands, ticks);
+}
+
 TEST(Gateway, ExtrapolatesTheStateByItsVelocity) {
   World w;
   arm(w);
   // A reply with velocity 2 rad/s on joint 0, then 500 µs without one.
   w.mute[0] = true;
+  w.board.rx[0].clear();
   w.board.rx[0].push_back(mit_reply(w.config.motors[0].mit, w.config.motors[0].id, 0.3f, 2.0f, 0.0f));
-  w.tick();  // reply arrives at t0
+  // The motor buses take turns to be read: the reply is read within two
+  // ticks (the others' replies queue behind it), at t0.
+  const uint64_t before = w.gw.joint[0].time_us;
+  for (int k = 0; k < 2 && w.gw.joint[0].time_us == before; ++k) w.tick();
+  ASSERT_NE(w.gw.joint[0].time_us, before);
   const float q0 = w.gw.joint[0].q, v0 = w.gw.joint[0].v;
   const uint64_t t0 = w.gw.joint[0].time_us;
   w.run(5);

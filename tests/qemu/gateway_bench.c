@@ -215,8 +215,9 @@ static void host_stream(uint32_t tick, uint32_t period_ticks, uint8_t flags) {
 }
 
 /* The host bus's work in a tick (one at most): what the worst tick did. */
-enum { HOST_NONE, HOST_READ, HOST_STATE, HOST_TELEMETRY, HOST_KINDS };
-static const char* const kHostWork[HOST_KINDS] = {"none", "command-read", "state-sent", "telemetry-sent"};
+enum { HOST_NONE, HOST_READ, HOST_STATE, HOST_SEARCH, HOST_TELEMETRY, HOST_KINDS };
+static const char* const kHostWork[HOST_KINDS] = {"none", "command-read", "state-sent", "telemetry-search",
+                                                  "telemetry-sent"};
 
 typedef struct {
   uint64_t loop_sum, tick_sum, model_sum;
@@ -224,18 +225,20 @@ typedef struct {
   uint32_t loop_max_by_host[HOST_KINDS];
 } stats;
 
-static uint32_t host_work(void) {
+/* step_before: gw.telemetry_step before the tick. */
+static uint32_t host_work(uint32_t step_before) {
   const hycol_gw_config* c = &CONFIG;
   if (gw.host_rx_last) return HOST_READ;
   for (uint32_t k = 0; k < world.sent_count[c->host_bus]; ++k) {
     if (world.sent[c->host_bus][k].id == c->host_state_id) return HOST_STATE;
     if (world.sent[c->host_bus][k].id == c->telemetry_id) return HOST_TELEMETRY;
   }
-  return HOST_NONE;
+  return step_before != gw.telemetry_step || gw.telemetry_step == 1u ? HOST_SEARCH : HOST_NONE;
 }
 
 static void measure_tick(stats* s) {
   for (uint32_t bus = 0; bus < HYCOL_GW_MAX_BUSES; ++bus) world.sent_count[bus] = 0u;
+  const uint32_t step_before = gw.telemetry_step;
   profile_resume();
   const uint64_t t0 = board_icount();
   hycol_gw_tick(&gw, &board);
@@ -254,7 +257,7 @@ static void measure_tick(stats* s) {
   s->tick_sum += tick;
   s->model_sum += model;
   if (loop > s->loop_max) s->loop_max = loop;
-  const uint32_t kind = host_work();
+  const uint32_t kind = host_work(step_before);
   if (loop > s->loop_max_by_host[kind]) s->loop_max_by_host[kind] = loop;
   if (tick > s->tick_max) s->tick_max = tick;
   if (model > s->model_max) s->model_max = model;
@@ -286,6 +289,8 @@ static uint32_t frames_per_tick(const hycol_gw_bus* bus, uint32_t bytes, uint32_
 static void run_loaded(stats* s, uint32_t ticks, bool backlog, uint32_t* tick) {
   const hycol_gw_config* c = &CONFIG;
   uint32_t host_half = 0u;
+  uint32_t reply_next[HYCOL_GW_MAX_BUSES] = {0}; /* per bus: the motor whose reply comes first */
+  uint32_t offered_replies[HYCOL_GW_MAX_BUSES] = {0};
   for (uint32_t k = 0; k < ticks; ++k) {
     /* The host bus's work cycles through its kinds, one a tick as the
      * gateway does it (a command frame read, a state frame or telemetry
@@ -309,11 +314,14 @@ static void run_loaded(stats* s, uint32_t ticks, bool backlog, uint32_t* tick) {
       const uint32_t bytes = c->motors[gw.bus_motor[bus][0]].protocol == HYCOL_GW_MIT ? 6u : 16u;
       const uint32_t want = backlog ? BACKLOG : frames_per_tick(&c->buses[bus], bytes, c->tick_us);
       world.rx[bus].count = 0u; /* the replies of the last tick's commands are among these */
+      /* Every motor's reply in turn, from the first the gateway has not
+       * read yet: each is read before its state times out. */
       for (uint32_t k2 = 0; k2 < 4u * c->motor_count && world.rx[bus].count < want; ++k2) {
-        const uint32_t m = gw.bus_motor[bus][(k2 + *tick) % gw.bus_motor_count[bus]];
+        const uint32_t m = gw.bus_motor[bus][(k2 + reply_next[bus]) % gw.bus_motor_count[bus]];
         hycol_can_frame r;
         if (reply_of(m, *tick, &r)) push(&world, bus, &r);
       }
+      offered_replies[bus] = world.rx[bus].count;
     }
     gw.host_rx_last = false;
     gw.next_state_us = kind == 1u ? world.now : world.now + c->tick_us;
@@ -321,6 +329,8 @@ static void run_loaded(stats* s, uint32_t ticks, bool backlog, uint32_t* tick) {
     for (uint32_t m = 0; m < c->motor_count; ++m) gw.next_send_us[m] = world.now; /* every bus sends */
     measure_tick(s);
     if (world.rx[c->host_bus].count < offered) host_half ^= 1u;
+    for (uint8_t bus = 0; bus < c->bus_count; ++bus)
+      if (bus != c->host_bus) reply_next[bus] += offered_replies[bus] - world.rx[bus].count;
     world.now += c->tick_us;
     ++*tick;
   }

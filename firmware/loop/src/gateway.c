@@ -83,7 +83,13 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
   gw->state = HYCOL_GW_BOOT;
   hycol_data_f32_init(&gw->data);
   memset(gw->motor_by_id, 0xFF, sizeof gw->motor_by_id);
-  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) gw->joint[j].stale = true; /* until its first reply */
+  const float nan = __builtin_nanf("");
+  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) {
+    gw->joint[j].stale = true; /* until its first reply */
+    gw->joint[j].host = hycol_host_state_counts(nan, nan, nan);
+  }
+  for (uint8_t bus = 0; bus < c->bus_count; ++bus)
+    if (bus != c->host_bus) gw->motor_bus[gw->motor_bus_count++] = bus;
   for (uint32_t m = 0; m < c->motor_count; ++m) {
     const hycol_gw_motor* mo = &c->motors[m];
     gw->bus_motor[mo->bus][gw->bus_motor_count[mo->bus]++] = (uint8_t)m;
@@ -132,6 +138,7 @@ static void store_state(hycol_gateway* gw, uint32_t m, float q_m, float v_m, flo
   s->v = v;
   s->tau = tau;
   if (s->stale) s->fresh_since_us = now;
+  s->host = hycol_host_state_counts(q, v, tau);
   s->time_us = now;
   s->seen = true;
   s->stale = false;
@@ -177,7 +184,7 @@ static bool receive_host(hycol_gateway* gw, const hycol_can_frame* f, uint64_t n
   hycol_host_command_header h;
   /* No range check beyond the decoder's: a host frame's int16 positions
    * (±6.55 rad) are all inside the model's ±HYCOL_MAX_ABS_Q (test_gateway). */
-  if (hycol_host_decode_command_into(f, gw->config->motor_count, &h, gw->command) != HYCOL_CAN_OK) {
+  if (hycol_host_decode_command_counts(f, gw->config->motor_count, &h, gw->command) != HYCOL_CAN_OK) {
     fault(gw, HYCOL_GW_FAULT_HOST_INVALID);
     return true;
   }
@@ -214,13 +221,24 @@ static bool receive_frame(hycol_gateway* gw, const hycol_board* b, uint8_t bus, 
   return true;
 }
 
-/* One frame per motor bus (HYCOL_GW_RX_PER_TICK). */
+/* One frame from the motor buses (HYCOL_GW_RX_PER_TICK), the buses taking
+ * turns to be asked first: the replies are at most one per tick in all (one
+ * command per tick), and with the phases of start_schedule two buses'
+ * replies rarely fall in the same tick; when they do, one waits a tick in
+ * its controller (its state's age then counts from the tick it is read). */
 static void receive_motors(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
-  const hycol_gw_config* c = gw->config;
-  for (uint8_t bus = 0; bus < c->bus_count; ++bus) {
+  const uint32_t count = gw->motor_bus_count;
+  uint32_t k = gw->next_rx_bus;
+  for (uint32_t tried = 0; tried < count; ++tried) {
+    const uint8_t bus = gw->motor_bus[k];
+    k = k + 1u < count ? k + 1u : 0u;
     hycol_can_frame f;
-    if (bus != c->host_bus && receive_frame(gw, b, bus, &f)) receive_motor(gw, bus, &f, now);
+    if (receive_frame(gw, b, bus, &f)) {
+      receive_motor(gw, bus, &f, now);
+      break;
+    }
   }
+  gw->next_rx_bus = (uint8_t)k;
 }
 
 /* The host bus's work is one frame per tick, read or sent: a command frame
@@ -228,7 +246,7 @@ static void receive_motors(hycol_gateway* gw, const hycol_board* b, uint64_t now
  * read one, a due state or telemetry frame goes before the next read. True
  * when this tick read a command frame. */
 static bool receive_host_bus(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
-  const bool send_due = now >= gw->next_state_us || now >= gw->next_telemetry_us;
+  const bool send_due = now >= gw->next_state_us || gw->telemetry_step != 0u || now >= gw->next_telemetry_us;
   hycol_can_frame f;
   const bool read = !(send_due && gw->host_rx_last) && receive_frame(gw, b, gw->config->host_bus, &f) &&
                     receive_host(gw, &f, now);
@@ -250,11 +268,12 @@ static void update_joints(hycol_gateway* gw, uint64_t now64) {
     hycol_gw_joint_state* s = &gw->joint[j];
     /* The low 32 bits (71 minutes): stale latches long before an age could wrap. */
     const uint32_t age = now - (uint32_t)s->time_us;
-    if (!s->stale && age <= reply_timeout) {
+    if (__builtin_expect(!s->stale && age <= reply_timeout, 1)) {
       const uint32_t a = age < max_age ? age : max_age;
       gw->state_ok[j] = true;
-      gw->q_hat[j] = s->q + s->v * ((float)a * 1e-6f);
-      gw->v_hat[j] = s->v;
+      const float v = s->v;
+      gw->q_hat[j] = fmaf(v, (float)a * 1e-6f, s->q); /* one VFMA on a Cortex-M4F */
+      gw->v_hat[j] = v;
     } else {
       s->stale = true;
       gw->state_ok[j] = false;
@@ -265,7 +284,7 @@ static void update_joints(hycol_gateway* gw, uint64_t now64) {
     }
   }
   gw->all_seen = all_seen;
-  gw->host_fresh = gw->commands_seen && now - gw->command_oldest_us <= (uint64_t)c->host_timeout_us;
+  gw->host_fresh = gw->commands_seen && now64 - gw->command_oldest_us <= (uint64_t)c->host_timeout_us;
   if (gw->state == HYCOL_GW_ARMED && reply_lost) fault(gw, HYCOL_GW_FAULT_REPLY_TIMEOUT);
   if (gw->state == HYCOL_GW_ARMED && !gw->host_fresh) fault(gw, HYCOL_GW_FAULT_HOST_TIMEOUT);
 }
@@ -346,12 +365,12 @@ static joint_command command_for(const hycol_gateway* gw, uint32_t m) {
   }
   float tau = gw->tau_safety[j];
   if (gw->state == HYCOL_GW_ARMED) {
-    const hycol_host_joint_command* h = &gw->command[j];
-    out.q = h->q;
-    out.v = h->v;
-    out.kp = h->kp;
-    out.kd = h->kd;
-    tau += h->tau;
+    const hycol_host_joint_command h = hycol_host_joint_from_counts(&gw->command[HYCOL_HOST_COUNTS_PER_JOINT * j]);
+    out.q = h.q;
+    out.v = h.v;
+    out.kp = h.kp;
+    out.kd = h.kd;
+    tau += h.tau;
   } else {
     out.q = gw->joint[j].q;
     out.hold = true;
@@ -441,25 +460,44 @@ static void start_schedule(hycol_gateway* gw, uint32_t now) {
     }
     ++bus_rank;
   }
+  /* The due order: an insertion sort of at most HYCOL_GW_MAX_MOTORS, once. */
+  const uint32_t motors = c->motor_count;
+  for (uint32_t m = 0; m < motors; ++m) {
+    uint32_t k = m;
+    for (; k > 0u && (int32_t)(gw->next_send_us[gw->due_order[k - 1u]] - gw->next_send_us[m]) > 0; --k)
+      gw->due_order[k] = gw->due_order[k - 1u];
+    gw->due_order[k] = (uint8_t)m;
+  }
+  gw->due_head = 0u;
   gw->schedule_started = true;
 }
 
+/* Motor m's next due time moved on: it leaves the front of the due order
+ * and goes back in after every motor due no later (first come, first
+ * served), walking from the back: no step at all when the periods are
+ * equal, at most one per other motor. */
+static void reschedule(hycol_gateway* gw, uint32_t m) {
+  const uint32_t n = gw->config->motor_count;
+  uint8_t* order = gw->due_order;
+  uint32_t at = gw->due_head; /* the slot m leaves; it becomes the ring's last */
+  gw->due_head = (uint8_t)(at + 1u < n ? at + 1u : 0u);
+  for (uint32_t steps = 1u; steps < n; ++steps) {
+    const uint32_t before = at > 0u ? at - 1u : n - 1u;
+    if ((int32_t)(gw->next_send_us[order[before]] - gw->next_send_us[m]) <= 0) break;
+    order[at] = order[before];
+    at = before;
+  }
+  order[at] = (uint8_t)m;
+}
+
 /* One motor command per tick, on its bus: of the motors due, the one due
- * longest (first come, first served). The motors' rates sum to at most one
+ * longest (first come, first served: the front of the due order). The motors' rates sum to at most one
  * command per tick (hycol_gw_config_check), so no motor waits for more than
  * the others' commands that were due before it, and each keeps its phase. */
 static void send_motor(hycol_gateway* gw, const hycol_board* b, uint32_t now) {
   const hycol_gw_config* c = gw->config;
-  uint32_t m = HYCOL_GW_MAX_MOTORS;
-  int32_t longest = -1;
-  for (uint32_t k = 0; k < c->motor_count; ++k) {
-    const int32_t late = (int32_t)(now - gw->next_send_us[k]); /* modulo 2^32: negative, not yet due */
-    if (late > longest) {
-      m = k;
-      longest = late;
-    }
-  }
-  if (m == HYCOL_GW_MAX_MOTORS) return;
+  const uint32_t m = gw->due_order[gw->due_head];
+  if ((int32_t)(now - gw->next_send_us[m]) < 0) return; /* modulo 2^32: negative, not yet due */
   const hycol_gw_motor* mo = &c->motors[m];
   const joint_command jc = command_for(gw, m);
   hycol_can_frame f;
@@ -476,6 +514,7 @@ static void send_motor(hycol_gateway* gw, const hycol_board* b, uint32_t now) {
   /* More than a period behind (the clock jumped, ticks were lost): start
    * again from now rather than send back to back. */
   if ((int32_t)(now - gw->next_send_us[m]) >= 0) gw->next_send_us[m] = now + mo->period_us;
+  reschedule(gw, m);
 }
 
 /* True when it sent a frame. Written straight into the frame: no state
@@ -490,15 +529,12 @@ static bool send_host_state(hycol_gateway* gw, const hycol_board* b, uint64_t no
   hycol_can_frame f;
   hycol_host_state_header(&f, c->host_state_id, (uint8_t)first, (uint8_t)count, (uint8_t)gw->state,
                           gw->command_sequence, gw->latched);
-  const float nan = __builtin_nanf("");
   for (uint32_t k = 0; k < count; ++k) {
     const hycol_gw_joint_state* js = &gw->joint[first + k];
-    if (js->seen) {
-      const uint64_t age = now - js->time_us;
-      hycol_host_state_joint(&f, k, js->q, js->v, js->tau, age > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)age);
-    } else {
-      hycol_host_state_joint(&f, k, nan, nan, nan, 0xFFFFFFFFu);
-    }
+    const uint64_t age = now - js->time_us;
+    /* A joint never heard from: "no value" counts (init) and the largest age. */
+    hycol_host_state_joint_counts(&f, k, js->host,
+                                  !js->seen || age > 0xFFFFFFFFu ? 0xFFFFFFFFu : (uint32_t)age);
   }
   send(gw, b, c->host_bus, &f);
   gw->state_frame = (uint8_t)(gw->state_frame + 1u < frames ? gw->state_frame + 1u : 0u);
@@ -507,32 +543,60 @@ static bool send_host_state(hycol_gateway* gw, const hycol_board* b, uint64_t no
 }
 
 /* Telemetry (docs/can.md): state, faults, counters, and per class the
- * smallest distance and its pair. */
-static void send_telemetry(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
+ * smallest distance and its pair. Spread over ticks, one step a tick: the
+ * search over the pairs, HYCOL_GW_TELEMETRY_PAIRS_PER_TICK at a time (the
+ * distances of a few consecutive ticks, a few hundred µs apart), then the
+ * frame filled, then sent. True when this tick did a step. */
+static bool send_telemetry(hycol_gateway* gw, const hycol_board* b, uint64_t now) {
   const hycol_gw_config* c = gw->config;
-  if (now < gw->next_telemetry_us) return;
-  hycol_can_frame f;
-  memset(&f, 0, sizeof f);
-  f.id = c->telemetry_id;
-  f.len = HYCOL_CAN_MAX_LEN;
-  f.flags = (uint8_t)(HYCOL_CAN_FD | HYCOL_CAN_BRS | (f.id > 0x7FFu ? HYCOL_CAN_EXTENDED : 0u));
-  f.data[0] = (uint8_t)gw->state;
-  f.data[1] = gw->model_evaluated ? gw->data.active_count : 0u;
-  put_u32(f.data + 4, gw->latched);
-  put_u32(f.data + 8, gw->ticks);
-  put_u32(f.data + 12, gw->deadline_misses);
+  hycol_can_frame* f = &gw->telemetry;
+  if (gw->telemetry_step == 2u) {
+    send(gw, b, c->host_bus, f);
+    gw->telemetry_step = 0u;
+    return true;
+  }
+  if (gw->telemetry_step == 0u) {
+    if (now < gw->next_telemetry_us) return false;
+    gw->next_telemetry_us = now + c->telemetry_period_us;
+    gw->telemetry_step = 1u;
+    gw->telemetry_pair = 0u;
+    gw->telemetry_valid = true;
+    gw->telemetry_at[0] = gw->telemetry_at[1] = 0xFFu;
+  }
   const hycol_model_f32* model = gw->model;
   const uint32_t capsules = model->capsule_pair_count, pairs = capsules + model->joint_space_pair_count;
+  const uint32_t from = gw->telemetry_pair;
+  const uint32_t to = pairs - from > HYCOL_GW_TELEMETRY_PAIRS_PER_TICK ? from + HYCOL_GW_TELEMETRY_PAIRS_PER_TICK : pairs;
+  gw->telemetry_valid = gw->telemetry_valid && gw->model_evaluated;
   const uint32_t bounds[3] = {0u, capsules, pairs};
   for (uint32_t k = 0; k < 2u; ++k) {
+    const uint32_t lo = from > bounds[k] ? from : bounds[k], hi = to < bounds[k + 1u] ? to : bounds[k + 1u];
     float best = 0.0f;
-    const uint8_t at = gw->model_evaluated ? closest_pair(gw->data.distance, bounds[k], bounds[k + 1u], &best) : 0xFFu;
-    put_i16(f.data + 16 + 4 * k, at == 0xFFu ? __builtin_nanf("") : best, 1e-4f);
-    f.data[18 + 4 * k] = at;
+    const uint8_t at = lo < hi ? closest_pair(gw->data.distance, lo, hi, &best) : 0xFFu;
+    if (at != 0xFFu && (gw->telemetry_at[k] == 0xFFu || best < gw->telemetry_best[k])) {
+      gw->telemetry_at[k] = at;
+      gw->telemetry_best[k] = best;
+    }
   }
-  for (uint32_t k = 0; k < HYCOL_GW_FAULT_KINDS; ++k) put_u32(f.data + 24 + 4 * k, gw->fault_count[k]);
-  send(gw, b, c->host_bus, &f);
-  gw->next_telemetry_us = now + c->telemetry_period_us;
+  gw->telemetry_pair = (uint8_t)to;
+  if (to < pairs) return true;
+  memset(f, 0, sizeof *f);
+  f->id = c->telemetry_id;
+  f->len = HYCOL_CAN_MAX_LEN;
+  f->flags = (uint8_t)(HYCOL_CAN_FD | HYCOL_CAN_BRS | (f->id > 0x7FFu ? HYCOL_CAN_EXTENDED : 0u));
+  f->data[0] = (uint8_t)gw->state;
+  f->data[1] = gw->model_evaluated ? gw->data.active_count : 0u;
+  put_u32(f->data + 4, gw->latched);
+  put_u32(f->data + 8, gw->ticks);
+  put_u32(f->data + 12, gw->deadline_misses);
+  for (uint32_t k = 0; k < 2u; ++k) {
+    const uint8_t at = gw->telemetry_valid ? gw->telemetry_at[k] : 0xFFu;
+    put_i16(f->data + 16 + 4 * k, at == 0xFFu ? __builtin_nanf("") : gw->telemetry_best[k], 1e-4f);
+    f->data[18 + 4 * k] = at;
+  }
+  for (uint32_t k = 0; k < HYCOL_GW_FAULT_KINDS; ++k) put_u32(f->data + 24 + 4 * k, gw->fault_count[k]);
+  gw->telemetry_step = 2u;
+  return true;
 }
 
 void hycol_gw_tick(hycol_gateway* gw, const hycol_board* b) {
@@ -549,9 +613,9 @@ void hycol_gw_tick(hycol_gateway* gw, const hycol_board* b) {
   send_motor(gw, b, (uint32_t)now);
   /* One frame on the host bus per tick (receive_host_bus): a 64-byte FD
    * frame takes longer than a tick (about 140 µs at 1 / 5 Mbit/s), so a
-   * second would only queue. Telemetry waits for a tick without a state
-   * frame. */
-  if (!host_read && !send_host_state(gw, b, now)) send_telemetry(gw, b, now);
+   * second would only queue. Telemetry's steps wait for ticks without a
+   * state frame. */
+  if (!host_read && !send_host_state(gw, b, now)) (void)send_telemetry(gw, b, now);
   b->fault_output(b->context, gw->state != HYCOL_GW_ARMED);
   b->watchdog_kick(b->context);
 }

@@ -128,6 +128,32 @@ int32_t hycol_host_decode_command_into(const hycol_can_frame* frame, uint8_t joi
   return HYCOL_CAN_OK;
 }
 
+int32_t hycol_host_decode_command_counts(const hycol_can_frame* frame, uint8_t joint_count,
+                                         hycol_host_command_header* header, int16_t* counts) {
+  if (frame == NULL || header == NULL || counts == NULL) return HYCOL_CAN_ERR_ARGUMENT;
+  const int32_t rc = check_command(frame, joint_count);
+  if (rc != HYCOL_CAN_OK) return rc;
+  put_header(frame->data, header);
+  int16_t* to = counts + HYCOL_HOST_COUNTS_PER_JOINT * header->first;
+  const uint32_t n = HYCOL_HOST_COUNTS_PER_JOINT * header->count;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  memcpy(to, frame->data + COMMAND_HEADER, 2u * n); /* the joints are back to back, in the core's byte order */
+#else
+  for (uint32_t i = 0; i < n; ++i) to[i] = get_i16(frame->data + COMMAND_HEADER + 2u * i);
+#endif
+  return HYCOL_CAN_OK;
+}
+
+hycol_host_joint_command hycol_host_joint_from_counts(const int16_t* c) {
+  hycol_host_joint_command j;
+  j.q = (float)c[0] * HYCOL_HOST_Q_LSB;
+  j.v = (float)c[1] * HYCOL_HOST_V_LSB;
+  j.kp = (float)c[2] * HYCOL_HOST_KP_LSB;
+  j.kd = (float)c[3] * HYCOL_HOST_KD_LSB;
+  j.tau = (float)c[4] * HYCOL_HOST_TAU_LSB;
+  return j;
+}
+
 int32_t hycol_host_encode_command(const hycol_host_command* command, uint32_t id, hycol_can_frame* out) {
   if (command == NULL || out == NULL) return HYCOL_CAN_ERR_ARGUMENT;
   if (command->count == 0u || command->count > HYCOL_HOST_JOINTS_PER_FRAME) return HYCOL_CAN_ERR_RANGE;
@@ -174,21 +200,30 @@ void hycol_host_state_header(hycol_can_frame* out, uint32_t id, uint8_t first, u
   memset(out->data + used, 0, HYCOL_CAN_MAX_LEN - used);
 }
 
-void hycol_host_state_joint(hycol_can_frame* out, uint32_t k, float q, float v, float tau, uint32_t age_us) {
+hycol_host_joint_counts hycol_host_state_counts(float q, float v, float tau) {
+  hycol_host_joint_counts n;
+  n.q_v = (uint32_t)to_count_saturated(q, 1.0f / HYCOL_HOST_Q_LSB) |
+          ((uint32_t)to_count_saturated(v, 1.0f / HYCOL_HOST_V_LSB) << 16);
+  n.tau = to_count_saturated(tau, 1.0f / HYCOL_HOST_TAU_LSB);
+  return n;
+}
+
+void hycol_host_state_joint_counts(hycol_can_frame* out, uint32_t k, hycol_host_joint_counts counts, uint32_t age_us) {
   if (k >= HYCOL_HOST_JOINTS_PER_FRAME) return;
   uint8_t* p = out->data + STATE_HEADER + STATE_STRIDE * k;
   const uint32_t age = age_us / 10u;
-  const uint32_t w0 = (uint32_t)to_count_saturated(q, 1.0f / HYCOL_HOST_Q_LSB) |
-                      ((uint32_t)to_count_saturated(v, 1.0f / HYCOL_HOST_V_LSB) << 16);
-  const uint32_t w1 = (uint32_t)to_count_saturated(tau, 1.0f / HYCOL_HOST_TAU_LSB) |
-                      ((age > 0xFFFFu ? 0xFFFFu : age) << 16);
+  const uint32_t tau_age = (uint32_t)counts.tau | ((age > 0xFFFFu ? 0xFFFFu : age) << 16);
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  memcpy(p, &w0, 4u); /* the frame's byte order is the core's: two word stores */
-  memcpy(p + 4, &w1, 4u);
+  memcpy(p, &counts.q_v, 4u); /* the frame's byte order is the core's: two word stores */
+  memcpy(p + 4, &tau_age, 4u);
 #else
-  put_u32(p, w0);
-  put_u32(p + 4, w1);
+  put_u32(p, counts.q_v);
+  put_u32(p + 4, tau_age);
 #endif
+}
+
+void hycol_host_state_joint(hycol_can_frame* out, uint32_t k, float q, float v, float tau, uint32_t age_us) {
+  hycol_host_state_joint_counts(out, k, hycol_host_state_counts(q, v, tau), age_us);
 }
 
 void hycol_host_encode_state(const hycol_host_state* state, uint32_t id, hycol_can_frame* out) {

@@ -3,7 +3,7 @@
  * CAN (MIT mode or moteus, hycol/can/), with the hybrid collision model
  * (hycol/model.h) adding τ_safety to every relayed command.
  *
- * Each tick (100 µs): read one frame per bus, update joint states and the
+ * Each tick (100 µs): read one motor-bus and one host-bus frame, update joint states and the
  * host command, check every timeout, extrapolate the state (q + v·age),
  * evaluate the model, run the state machine, send the most overdue motor
  * command (one per tick, on its bus), a host state or telemetry frame when
@@ -47,11 +47,15 @@
 extern "C" {
 #endif
 
-/* Frames read per bus and tick. A motor bus carries fewer replies than
- * there are ticks (one command per tick, hycol busplan), the host bus less
- * than one 64-byte frame per tick: the controller's receive FIFO keeps the
- * rest for the next tick, and a tick's work stays bounded whatever arrives. */
+/* Frames read per tick: one from the motor buses (in turn) and one from the
+ * host bus. The motor buses carry fewer replies than there are ticks (one
+ * command per tick in all, hycol busplan), the host bus less than one
+ * 64-byte frame per tick: the controllers' receive FIFOs keep the rest for
+ * the next tick, and a tick's work stays bounded whatever arrives. */
 #define HYCOL_GW_RX_PER_TICK 1
+/* Telemetry's closest pairs are found over a few ticks, this many pairs a
+ * tick, so that no tick does the whole search (docs/gateway.md). */
+#define HYCOL_GW_TELEMETRY_PAIRS_PER_TICK 16u
 /* The resolutions of the gateway's moteus position command (hycol busplan
  * counts its frame from the same initialiser): int32 position and velocity
  * (±21,474 rev, ±21,474 rev/s), int16 feed-forward (±327 N·m), kp and kd
@@ -83,6 +87,7 @@ typedef struct {
   bool stale;            /* no reply yet, or none within reply_timeout_us (the tick's ages are 32-bit
                             differences: a wrapped one never looks fresh) */
   uint64_t fresh_since_us; /* the first reply after it was stale: fresh without a gap since */
+  hycol_host_joint_counts host; /* q, v, tau as the host state frame carries them (converted on arrival) */
 } hycol_gw_joint_state;
 
 /* Per motor, from its configuration (init): joint-side values times
@@ -107,7 +112,10 @@ typedef struct {
   const hycol_model_f32* model;
   hycol_data_f32 data;
   hycol_gw_joint_state joint[HYCOL_MAX_JOINTS];
-  hycol_host_joint_command command[HYCOL_MAX_JOINTS];
+  /* The host's commands as the frames carry them (5 counts a joint,
+   * hycol_host_decode_command_counts): converted when relayed, one joint a
+   * tick, not all six of a frame when it arrives. */
+  int16_t command[HYCOL_MAX_JOINTS * HYCOL_HOST_COUNTS_PER_JOINT];
   uint64_t command_time_us[HYCOL_MAX_JOINTS];
   bool command_seen[HYCOL_MAX_JOINTS];
   bool commands_seen;          /* every joint's (receive_host) */
@@ -121,6 +129,10 @@ typedef struct {
   float tau_sent[HYCOL_MAX_JOINTS];   /* joint side, last command sent */
   uint32_t next_send_us[HYCOL_GW_MAX_MOTORS]; /* when the motor's next command is due (low 32 bits) */
   bool schedule_started; /* the motors' phases set (first tick) */
+  /* The motors in the order they fall due (next_send_us, earliest first,
+   * equal times in the order they became so), a ring from due_head. */
+  uint8_t due_order[HYCOL_GW_MAX_MOTORS];
+  uint8_t due_head;
   bool host_rx_last;     /* the last tick's host-bus work was a command frame read */
   /* Per tick, from the clock read at its start (update_joints): */
   bool state_ok[HYCOL_MAX_JOINTS];     /* seen, and no older than reply_timeout_us */
@@ -130,6 +142,9 @@ typedef struct {
    * order. */
   uint8_t bus_motor[HYCOL_GW_MAX_BUSES][HYCOL_GW_MAX_MOTORS];
   uint8_t bus_motor_count[HYCOL_GW_MAX_BUSES];
+  uint8_t motor_bus[HYCOL_GW_MAX_BUSES]; /* the buses with motors, in order */
+  uint8_t motor_bus_count;
+  uint8_t next_rx_bus; /* index in motor_bus of the bus read first next tick */
   uint8_t motor_by_id[HYCOL_GW_MAX_BUSES][256]; /* the motor with that id on that bus; 0xFF: none */
   hycol_gw_motor_factors factors[HYCOL_GW_MAX_MOTORS];
   bool motor_mode[HYCOL_GW_MAX_MOTORS];  /* MIT: motor mode entered */
@@ -139,6 +154,15 @@ typedef struct {
   float moteus_watchdog_s; /* the servo's own timeout: four reply timeouts */
   uint64_t next_state_us, next_telemetry_us;
   uint8_t state_frame; /* which host state frame goes next */
+  /* Telemetry under way (send_telemetry): 0 none, 1 searching the pairs, 2
+   * the frame ready to send; the search's progress and findings per class
+   * (capsule, joint-space). */
+  uint8_t telemetry_step;
+  uint8_t telemetry_pair;
+  bool telemetry_valid; /* the model ran in every tick of the search */
+  uint8_t telemetry_at[2];
+  float telemetry_best[2];
+  hycol_can_frame telemetry;
 } hycol_gateway;
 
 /* Checks the configuration (hycol_gw_config_check against the model's joint

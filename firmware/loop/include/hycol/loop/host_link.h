@@ -73,6 +73,16 @@ typedef struct {
 int32_t hycol_host_decode_command_into(const hycol_can_frame* frame, uint8_t joint_count,
                                        hycol_host_command_header* header, hycol_host_joint_command* joints);
 
+/* The same checks, then the joints' counts copied as they are, five int16
+ * per joint (q, v, kp, kd, τ, in the frame's order), to counts + 5·first:
+ * for a receiver that converts only the joint it uses next (the gateway,
+ * one motor command per tick). */
+#define HYCOL_HOST_COUNTS_PER_JOINT 5u
+int32_t hycol_host_decode_command_counts(const hycol_can_frame* frame, uint8_t joint_count,
+                                         hycol_host_command_header* header, int16_t* counts);
+/* One joint's five counts into values (hycol_host_decode_command's). */
+hycol_host_joint_command hycol_host_joint_from_counts(const int16_t* counts);
+
 /* For the controller side and the tests: values beyond the int16 range are
  * refused (HYCOL_CAN_ERR_RANGE), non-finite ones too (HYCOL_CAN_ERR_NOT_FINITE). */
 int32_t hycol_host_encode_command(const hycol_host_command* command, uint32_t id, hycol_can_frame* out);
@@ -85,6 +95,16 @@ void hycol_host_encode_state(const hycol_host_state* state, uint32_t id, hycol_c
 void hycol_host_state_header(hycol_can_frame* out, uint32_t id, uint8_t first, uint8_t count, uint8_t state,
                              uint8_t sequence, uint32_t faults);
 void hycol_host_state_joint(hycol_can_frame* out, uint32_t k, float q, float v, float tau, uint32_t age_us);
+/* hycol_host_state_joint in two halves, for a sender that converts each
+ * state once when it arrives rather than at every state frame (the
+ * gateway): the joint's counts (saturated as above), then written into the
+ * frame with its age. The two together are hycol_host_state_joint. */
+typedef struct {
+  uint32_t q_v;   /* position count | velocity count << 16 */
+  uint16_t tau;   /* torque count */
+} hycol_host_joint_counts;
+hycol_host_joint_counts hycol_host_state_counts(float q, float v, float tau);
+void hycol_host_state_joint_counts(hycol_can_frame* out, uint32_t k, hycol_host_joint_counts counts, uint32_t age_us);
 int32_t hycol_host_decode_state(const hycol_can_frame* frame, hycol_host_state* out);
 
 #ifdef __cplusplus
