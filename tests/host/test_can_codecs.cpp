@@ -792,6 +792,28 @@ TEST(CanMoteus, PreparedCommandIsTheEncodedOne) {
   EXPECT_EQ(hycol_moteus_fill_position(nullptr, nullptr), HYCOL_CAN_ERR_ARGUMENT);
 }
 
+// A kept watchdog: later fills leave its bytes and ignore the command's
+// value (even one a fill would refuse); everything else is refilled.
+TEST(CanMoteus, KeptWatchdogIsLeftAsFilled) {
+  const hycol_moteus_position_format fmt = {HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT16,
+                                            HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16};
+  hycol_moteus_position_layout layout;
+  ASSERT_EQ(hycol_moteus_prepare_position(&kHostToServo1, &fmt, true, &layout), HYCOL_CAN_OK);
+  const hycol_moteus_position_command first{0.01f, 0.0f, 0.0f, 1.0f, 1.0f, 0.02f};
+  ASSERT_EQ(hycol_moteus_fill_position(&layout, &first), HYCOL_CAN_OK);
+  hycol_moteus_keep_watchdog(&layout);
+  const hycol_moteus_position_command later{-0.2f, 0.5f, 0.1f, 0.3f, 0.2f, -1.0f};
+  ASSERT_EQ(hycol_moteus_fill_position(&layout, &later), HYCOL_CAN_OK);
+  hycol_moteus_position_command expected = later;
+  expected.watchdog_timeout = first.watchdog_timeout;
+  hycol_can_frame encoded = sentinel_frame();
+  ASSERT_EQ(hycol_moteus_encode_position(&kHostToServo1, &expected, &fmt, true, &encoded), HYCOL_CAN_OK);
+  EXPECT_TRUE(same_frame(layout.frame, encoded));
+  // Not kept: the same negative watchdog is refused.
+  ASSERT_EQ(hycol_moteus_prepare_position(&kHostToServo1, &fmt, true, &layout), HYCOL_CAN_OK);
+  EXPECT_EQ(hycol_moteus_fill_position(&layout, &later), HYCOL_CAN_ERR_RANGE);
+}
+
 // The reply the gateway asks for is read at fixed offsets; the same values
 // sent as other subframes go through the general walk. Both must agree on
 // every value, NaN counts included.

@@ -129,12 +129,10 @@ foreach(name IN LISTS hycol_golden_models)
 
   # The gateway's tick on the generated configuration (docs/performance.md):
   # the loop's instructions per tick against its budget, on the float core.
-  # The asserted limit is the measured worst + 10 % (docs/performance.md):
-  # hookquad (MIT) 2,320, Solo-12 (moteus) 2,560; other robots get Solo-12's.
-  set(gateway_limit 2820)
-  if(name STREQUAL "hookquad")
-    set(gateway_limit 2560)
-  endif()
+  # The asserted limit is #7's goal, 2,000 instructions for the loop's worst
+  # tick (deterministic counts; measured worst, docs/performance.md: hookquad
+  # (MIT) 1,840, Solo-12 (moteus) 1,960).
+  set(gateway_limit 2000)
   if(path_f32 AND TARGET hycol_gateway_${name})
     hycol_qemu_executable(hycol-gateway-${name} gateway_bench.c)
     target_compile_definitions(hycol-gateway-${name} PRIVATE HYCOL_BENCH_ROBOT=${name}

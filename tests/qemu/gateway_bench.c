@@ -286,7 +286,9 @@ static uint32_t frames_per_tick(const hycol_gw_bus* bus, uint32_t bytes, uint32_
   return 1u + (uint32_t)((float)tick_us * 1e-6f / seconds);
 }
 
-static void run_loaded(stats* s, uint32_t ticks, bool backlog, uint32_t* tick) {
+/* arming: the gateway waits for its drivers (WAIT_DRIVERS, held there: the
+ * last joint just became fresh) while every command frame asks to arm. */
+static void run_loaded(stats* s, uint32_t ticks, bool backlog, bool arming, uint32_t* tick) {
   const hycol_gw_config* c = &CONFIG;
   uint32_t host_half = 0u;
   uint32_t reply_next[HYCOL_GW_MAX_BUSES] = {0}; /* per bus: the motor whose reply comes first */
@@ -302,7 +304,7 @@ static void run_loaded(stats* s, uint32_t ticks, bool backlog, uint32_t* tick) {
     /* The controller's frames, the half the gateway read last time first
      * turning to the other: both halves keep arriving. */
     world.rx[c->host_bus].count = 0u;
-    for (uint32_t f = 0; f < host_frames; f += 2u) host_commands(0u);
+    for (uint32_t f = 0; f < host_frames; f += 2u) host_commands(arming ? HYCOL_HOST_ARM : 0u);
     if (host_half != 0u) {
       hycol_can_frame skipped;
       (void)board_receive(&world, c->host_bus, &skipped);
@@ -327,6 +329,10 @@ static void run_loaded(stats* s, uint32_t ticks, bool backlog, uint32_t* tick) {
     gw.next_state_us = kind == 1u ? world.now : world.now + c->tick_us;
     gw.next_telemetry_us = kind == 2u ? world.now : world.now + c->tick_us;
     for (uint32_t m = 0; m < c->motor_count; ++m) gw.next_send_us[m] = world.now; /* every bus sends */
+    if (arming) {
+      gw.state = HYCOL_GW_WAIT_DRIVERS;
+      gw.last_fresh_since_us = world.now;
+    }
     measure_tick(s);
     if (world.rx[c->host_bus].count < offered) host_half ^= 1u;
     for (uint8_t bus = 0; bus < c->bus_count; ++bus)
@@ -382,28 +388,35 @@ int main(void) {
    * frame of the gateway is due. backlog: after a late tick, every bus holds
    * the loop's per-tick read bound. */
   profile_mark(2u);
-  run_loaded(&busy, BUSY_TICKS, false, &tick);
+  run_loaded(&busy, BUSY_TICKS, false, false, &tick);
   profile_mark(0u);
   print("busy", &busy);
-  run_loaded(&backlog, BUSY_TICKS, true, &tick);
+  run_loaded(&backlog, BUSY_TICKS, true, false, &tick);
   print("backlog", &backlog);
+  stats waiting;
+  memset(&waiting, 0, sizeof waiting);
+  run_loaded(&waiting, BUSY_TICKS, false, true, &tick);
+  print("waiting", &waiting);
+  gw.state = HYCOL_GW_ARMED; /* held in WAIT_DRIVERS by the bench, not by a fault */
 
   bool ok = true;
   if (gw.state != HYCOL_GW_ARMED || gw.latched != 0u) {
     printf("FAIL: the gateway left ARMED (state %u, faults 0x%x)\n", (unsigned)gw.state, (unsigned)gw.latched);
     ok = false;
   }
-  if (armed.loop_max > HYCOL_BENCH_LOOP_LIMIT || busy.loop_max > HYCOL_BENCH_LOOP_LIMIT) {
+  if (armed.loop_max > HYCOL_BENCH_LOOP_LIMIT || busy.loop_max > HYCOL_BENCH_LOOP_LIMIT ||
+      backlog.loop_max > HYCOL_BENCH_LOOP_LIMIT || waiting.loop_max > HYCOL_BENCH_LOOP_LIMIT) {
     printf("FAIL: the loop's worst tick exceeds its measured limit, %u instructions\n", (unsigned)HYCOL_BENCH_LOOP_LIMIT);
     ok = false;
   }
-  printf("SUMMARY gateway %s loop armed mean=%u max=%u busy max=%u budget=%u %s (backlog max=%u); "
-         "tick with model armed max=%u busy max=%u\n",
+  uint32_t worst = armed.loop_max;
+  const uint32_t phases[3] = {busy.loop_max, backlog.loop_max, waiting.loop_max};
+  for (uint32_t k = 0; k < 3u; ++k) worst = phases[k] > worst ? phases[k] : worst;
+  printf("SUMMARY gateway %s loop armed mean=%u max=%u busy max=%u backlog max=%u waiting max=%u worst=%u "
+         "budget=%u %s; tick with model armed max=%u busy max=%u\n",
          STR(HYCOL_BENCH_ROBOT), (unsigned)(armed.loop_sum / armed.ticks), (unsigned)armed.loop_max,
-         (unsigned)busy.loop_max, LOOP_BUDGET,
-         armed.loop_max <= LOOP_BUDGET && busy.loop_max <= LOOP_BUDGET ? "met" : "NOT met", (unsigned)backlog.loop_max,
-         (unsigned)armed.tick_max,
-         (unsigned)busy.tick_max);
+         (unsigned)busy.loop_max, (unsigned)backlog.loop_max, (unsigned)waiting.loop_max, (unsigned)worst,
+         LOOP_BUDGET, worst <= LOOP_BUDGET ? "met" : "NOT met", (unsigned)armed.tick_max, (unsigned)busy.tick_max);
 #ifdef HYCOL_BENCH_PROFILE
   ok = true; /* the profile is wanted most when the budget is not met */
 #endif

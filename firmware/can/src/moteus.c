@@ -239,8 +239,13 @@ int32_t hycol_moteus_prepare_position(const hycol_moteus_address* addr, const hy
   if (query) put_query(&w);
   const int32_t rc = finish(&w, addr, query, &layout.frame);
   if (rc != HYCOL_CAN_OK) return rc;
+  layout.filled = POSITION_VALUES;
   *out = layout;
   return HYCOL_CAN_OK;
+}
+
+void hycol_moteus_keep_watchdog(hycol_moteus_position_layout* layout) {
+  if (layout != 0) layout->filled = POSITION_VALUES - 1u; /* the watchdog is the last value */
 }
 
 int32_t hycol_moteus_fill_position(hycol_moteus_position_layout* layout,
@@ -254,13 +259,14 @@ int32_t hycol_moteus_fill_position(hycol_moteus_position_layout* layout,
     if (!(value[i] >= 0.0f && value[i] <= 1.0f) && layout->width[i] != 0u && is_finite(value[i]))
       return HYCOL_CAN_ERR_RANGE;
   }
-  if (value[5] < 0.0f && layout->width[5] != 0u && is_finite(value[5])) return HYCOL_CAN_ERR_RANGE;
+  const uint32_t filled = layout->filled < POSITION_VALUES ? layout->filled : POSITION_VALUES;
+  if (filled > 5u && value[5] < 0.0f && layout->width[5] != 0u && is_finite(value[5])) return HYCOL_CAN_ERR_RANGE;
   /* This runs for every command a gateway sends: the scale and bound of
    * each value come with the layout, and the common case (an integer
    * register, the value inside its range) costs one product, one comparison
    * and the rounding. Values are written as they are converted: on error the
    * frame is not to be sent (the next fill rewrites every value). */
-  for (uint32_t i = 0; i < POSITION_VALUES; ++i) {
+  for (uint32_t i = 0; i < filled; ++i) {
     const uint32_t width = layout->width[i];
     if (width == 0u) continue;
     /* A layout not made by prepare could point anywhere: stay in the frame. */

@@ -108,7 +108,12 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
     k->kd_to_motor = mo->protocol == HYCOL_GW_MOTEUS ? TWO_PI / (g * g * mo->moteus_kd) : 1.0f / (g * g);
     if (mo->protocol != HYCOL_GW_MOTEUS) continue;
     const hycol_moteus_address addr = {c->moteus_source, mo->id, 0u};
-    (void)hycol_moteus_prepare_position(&addr, &kFormat, true, &gw->moteus_command[m]); /* as the trial above */
+    /* As the trial above; the watchdog (four reply timeouts) is written once. */
+    const hycol_moteus_position_command hold = {__builtin_nanf(""), 0.0f, 0.0f, c->damping_fraction,
+                                                c->damping_fraction, watchdog_s};
+    (void)hycol_moteus_prepare_position(&addr, &kFormat, true, &gw->moteus_command[m]);
+    (void)hycol_moteus_fill_position(&gw->moteus_command[m], &hold);
+    hycol_moteus_keep_watchdog(&gw->moteus_command[m]);
   }
   gw->moteus_watchdog_s = watchdog_s;
   return 0;
@@ -137,7 +142,7 @@ static void store_state(hycol_gateway* gw, uint32_t m, float q_m, float v_m, flo
   s->q = q;
   s->v = v;
   s->tau = tau;
-  if (s->stale) s->fresh_since_us = now;
+  if (s->stale) s->fresh_since_us = gw->last_fresh_since_us = now; /* now: the latest */
   s->host = hycol_host_state_counts(q, v, tau);
   s->time_us = now;
   s->seen = true;
@@ -284,6 +289,7 @@ static void update_joints(hycol_gateway* gw, uint64_t now64) {
     }
   }
   gw->all_seen = all_seen;
+  gw->all_fresh = !reply_lost;
   gw->host_fresh = gw->commands_seen && now64 - gw->command_oldest_us <= (uint64_t)c->host_timeout_us;
   if (gw->state == HYCOL_GW_ARMED && reply_lost) fault(gw, HYCOL_GW_FAULT_REPLY_TIMEOUT);
   if (gw->state == HYCOL_GW_ARMED && !gw->host_fresh) fault(gw, HYCOL_GW_FAULT_HOST_TIMEOUT);
@@ -306,14 +312,12 @@ static void evaluate_model(hycol_gateway* gw) {
 /* ------------------------------------------------------------ state machine */
 
 /* No fault latched, the host stream fresh, and every joint's state fresh
- * without a gap for rearm_ticks ticks. */
+ * without a gap for rearm_ticks ticks: all fresh now, and the last to
+ * become fresh did so that long ago (no loop over the joints). */
 static bool ready_to_arm(const hycol_gateway* gw, uint64_t now) {
   const hycol_gw_config* c = gw->config;
-  if (gw->latched != 0u || !gw->host_fresh) return false;
-  const uint64_t needed = (uint64_t)c->rearm_ticks * c->tick_us;
-  for (uint32_t j = 0; j < c->motor_count; ++j)
-    if (!gw->state_ok[j] || now - gw->joint[j].fresh_since_us < needed) return false;
-  return true;
+  return gw->latched == 0u && gw->host_fresh && gw->all_fresh &&
+         now - gw->last_fresh_since_us >= (uint64_t)c->rearm_ticks * c->tick_us;
 }
 
 static void step_state(hycol_gateway* gw, uint64_t now) {

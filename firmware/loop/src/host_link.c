@@ -144,16 +144,6 @@ int32_t hycol_host_decode_command_counts(const hycol_can_frame* frame, uint8_t j
   return HYCOL_CAN_OK;
 }
 
-hycol_host_joint_command hycol_host_joint_from_counts(const int16_t* c) {
-  hycol_host_joint_command j;
-  j.q = (float)c[0] * HYCOL_HOST_Q_LSB;
-  j.v = (float)c[1] * HYCOL_HOST_V_LSB;
-  j.kp = (float)c[2] * HYCOL_HOST_KP_LSB;
-  j.kd = (float)c[3] * HYCOL_HOST_KD_LSB;
-  j.tau = (float)c[4] * HYCOL_HOST_TAU_LSB;
-  return j;
-}
-
 int32_t hycol_host_encode_command(const hycol_host_command* command, uint32_t id, hycol_can_frame* out) {
   if (command == NULL || out == NULL) return HYCOL_CAN_ERR_ARGUMENT;
   if (command->count == 0u || command->count > HYCOL_HOST_JOINTS_PER_FRAME) return HYCOL_CAN_ERR_RANGE;
@@ -206,20 +196,6 @@ hycol_host_joint_counts hycol_host_state_counts(float q, float v, float tau) {
           ((uint32_t)to_count_saturated(v, 1.0f / HYCOL_HOST_V_LSB) << 16);
   n.tau = to_count_saturated(tau, 1.0f / HYCOL_HOST_TAU_LSB);
   return n;
-}
-
-void hycol_host_state_joint_counts(hycol_can_frame* out, uint32_t k, hycol_host_joint_counts counts, uint32_t age_us) {
-  if (k >= HYCOL_HOST_JOINTS_PER_FRAME) return;
-  uint8_t* p = out->data + STATE_HEADER + STATE_STRIDE * k;
-  const uint32_t age = age_us / 10u;
-  const uint32_t tau_age = (uint32_t)counts.tau | ((age > 0xFFFFu ? 0xFFFFu : age) << 16);
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  memcpy(p, &counts.q_v, 4u); /* the frame's byte order is the core's: two word stores */
-  memcpy(p + 4, &tau_age, 4u);
-#else
-  put_u32(p, counts.q_v);
-  put_u32(p + 4, tau_age);
-#endif
 }
 
 void hycol_host_state_joint(hycol_can_frame* out, uint32_t k, float q, float v, float tau, uint32_t age_us) {

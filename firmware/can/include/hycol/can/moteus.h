@@ -126,12 +126,17 @@ typedef struct {
   float per_unit[6]; /* integer registers: counts per unit */
   int32_t max[6];    /* integer registers: the largest count; 0: float */
   float bound[6];    /* integer registers: max + 1/2, the scaled values that round inside ±max */
+  uint8_t filled;    /* values each fill writes, from the first: 6, or 5 once the watchdog is kept */
 } hycol_moteus_position_layout;
 
 int32_t hycol_moteus_prepare_position(const hycol_moteus_address* addr, const hycol_moteus_position_format* format,
                                       bool query, hycol_moteus_position_layout* out);
 int32_t hycol_moteus_fill_position(hycol_moteus_position_layout* layout,
                                    const hycol_moteus_position_command* command);
+/* For a sender whose watchdog timeout never changes (the gateway): after a
+ * successful fill, later fills leave the watchdog's bytes as they are and
+ * ignore command->watchdog_timeout (one value less per command). */
+void hycol_moteus_keep_watchdog(hycol_moteus_position_layout* layout);
 
 int32_t hycol_moteus_encode_stop(const hycol_moteus_address* addr, bool query, hycol_can_frame* out);
 int32_t hycol_moteus_encode_brake(const hycol_moteus_address* addr, bool query, hycol_can_frame* out);

@@ -138,6 +138,8 @@ typedef struct {
   bool state_ok[HYCOL_MAX_JOINTS];     /* seen, and no older than reply_timeout_us */
   bool host_fresh; /* every joint commanded, the oldest command no older than host_timeout_us */
   bool all_seen;                       /* every joint has been heard from since boot */
+  bool all_fresh;                      /* every joint's state fresh (state_ok) */
+  uint64_t last_fresh_since_us; /* the latest of the joints' fresh_since_us: every joint fresh since then if all_fresh */
   /* Per bus, from the configuration (init): its motors in configuration
    * order. */
   uint8_t bus_motor[HYCOL_GW_MAX_BUSES][HYCOL_GW_MAX_MOTORS];

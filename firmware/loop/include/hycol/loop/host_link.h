@@ -80,8 +80,17 @@ int32_t hycol_host_decode_command_into(const hycol_can_frame* frame, uint8_t joi
 #define HYCOL_HOST_COUNTS_PER_JOINT 5u
 int32_t hycol_host_decode_command_counts(const hycol_can_frame* frame, uint8_t joint_count,
                                          hycol_host_command_header* header, int16_t* counts);
-/* One joint's five counts into values (hycol_host_decode_command's). */
-hycol_host_joint_command hycol_host_joint_from_counts(const int16_t* counts);
+/* One joint's five counts into values (hycol_host_decode_command's).
+ * Inline: the gateway converts one joint per motor command. */
+static inline hycol_host_joint_command hycol_host_joint_from_counts(const int16_t* c) {
+  hycol_host_joint_command j;
+  j.q = (float)c[0] * HYCOL_HOST_Q_LSB;
+  j.v = (float)c[1] * HYCOL_HOST_V_LSB;
+  j.kp = (float)c[2] * HYCOL_HOST_KP_LSB;
+  j.kd = (float)c[3] * HYCOL_HOST_KD_LSB;
+  j.tau = (float)c[4] * HYCOL_HOST_TAU_LSB;
+  return j;
+}
 
 /* For the controller side and the tests: values beyond the int16 range are
  * refused (HYCOL_CAN_ERR_RANGE), non-finite ones too (HYCOL_CAN_ERR_NOT_FINITE). */
@@ -104,7 +113,21 @@ typedef struct {
   uint16_t tau;   /* torque count */
 } hycol_host_joint_counts;
 hycol_host_joint_counts hycol_host_state_counts(float q, float v, float tau);
-void hycol_host_state_joint_counts(hycol_can_frame* out, uint32_t k, hycol_host_joint_counts counts, uint32_t age_us);
+/* Inline: the gateway writes six joints per state frame. Age in 10 µs units,
+ * saturated at 0xFFFF. */
+static inline void hycol_host_state_joint_counts(hycol_can_frame* out, uint32_t k, hycol_host_joint_counts counts,
+                                                 uint32_t age_us) {
+  if (k >= HYCOL_HOST_JOINTS_PER_FRAME) return;
+  uint8_t* p = out->data + 8u + 8u * k; /* after the 8-byte header, 8 bytes a joint */
+  const uint32_t age = age_us / 10u;
+  const uint32_t w[2] = {counts.q_v, (uint32_t)counts.tau | ((age > 0xFFFFu ? 0xFFFFu : age) << 16)};
+  for (uint32_t i = 0; i < 2u; ++i) { /* little-endian words: one store each on a little-endian core */
+    p[4u * i] = (uint8_t)(w[i] & 0xFFu);
+    p[4u * i + 1u] = (uint8_t)((w[i] >> 8) & 0xFFu);
+    p[4u * i + 2u] = (uint8_t)((w[i] >> 16) & 0xFFu);
+    p[4u * i + 3u] = (uint8_t)(w[i] >> 24);
+  }
+}
 int32_t hycol_host_decode_state(const hycol_can_frame* frame, hycol_host_state* out);
 
 #ifdef __cplusplus
