@@ -249,6 +249,9 @@ CanMotor parse_motor(const Reader& r, const YAML::Node& node, const std::string&
   if (const YAML::Node rate = node["rate_hz"]) {
     m.rate_hz = r.positive(rate, at + ".rate_hz", "Hz");
     m.rate_line = r.line(rate);
+    // The gateway's periods are at most 10 s (hycol_gw_config_check: its due
+    // times are 32-bit µs differences).
+    if (*m.rate_hz < 0.1) r.fail(rate, at + ".rate_hz", num(*m.rate_hz) + " Hz: at least 0.1 Hz (a period of 10 s)");
   }
 
   if (mit) {
@@ -524,6 +527,9 @@ CanConfig parse_can_root(const YAML::Node& root, const std::string& file, int li
     const YAML::Node reply = r.required(timeouts, "can.timeouts", "driver_reply_us");
     c.driver_reply_us = r.positive(reply, "can.timeouts.driver_reply_us", "µs");
     c.driver_reply_line = r.line(reply);
+    if (c.driver_reply_us > 1e7)
+      r.fail(reply, "can.timeouts.driver_reply_us",
+             num(c.driver_reply_us) + " µs: at most 10000000 (10 s; the gateway's ages are 32-bit µs differences)");
     c.max_extrapolation_us = c.driver_reply_us;
     if (const YAML::Node e = timeouts["max_extrapolation_us"]) {
       c.max_extrapolation_us = r.positive(e, "can.timeouts.max_extrapolation_us", "µs");
@@ -787,7 +793,7 @@ CanPlan plan_can_buses(const CanConfig& can) {
       // The gateway sends on ticks, each command period_us after the last:
       // round up to whole ticks, so that the load stays within the budget.
       const double ticks = std::ceil(1e6 / p.rate_hz / kGatewayTickUs * (1 - 1e-12));
-      p.period_us = static_cast<std::uint32_t>(std::clamp(ticks, 1.0, 4e7)) * kGatewayTickUs;
+      p.period_us = static_cast<std::uint32_t>(std::clamp(ticks, 1.0, 1e5)) * kGatewayTickUs;  // 10 s at most
       p.scheduled_rate_hz = 1e6 / p.period_us;
       bp.load += p.rate_hz * p.exchange_stuffed_s;
       bp.load_unstuffed += p.rate_hz * p.exchange_s;
@@ -815,12 +821,13 @@ CanPlan plan_can_buses(const CanConfig& can) {
   // the firmware refuses a configuration beyond it (hycol_gw_config_check).
   plan.command_wait_us = static_cast<std::uint32_t>(can.motors.size() - 1) * kGatewayTickUs;
   for (const CanMotorPlan& p : plan.motors) plan.commands_per_tick += double(kGatewayTickUs) / p.period_us;
-  if (plan.commands_per_tick > 1 + 1e-9)
+  if (plan.commands_per_tick > kGatewayCommandShare + 1e-9)
     r.fail_at(can.motors_line, "can.motors",
               "the motors' rates need " + num(plan.commands_per_tick * 1e6 / kGatewayTickUs) +
                   " commands per second in all; the gateway sends one motor command per " +
-                  std::to_string(kGatewayTickUs) + " µs tick (" + num(1e6 / kGatewayTickUs) +
-                  " per second): lower the buses' load_budget or set rate_hz");
+                  std::to_string(kGatewayTickUs) + " µs tick, at most " +
+                  num(kGatewayCommandShare * 1e6 / kGatewayTickUs) +
+                  " per second with a slot in twenty left for late ticks: lower the buses' load_budget or set rate_hz");
   return plan;
 }
 

@@ -72,6 +72,20 @@ if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
   set_tests_properties(e2e.loss.hookquad PROPERTIES LABELS e2e TIMEOUT 600)
 endif()
 
+# The bundled robot's hook shoulder (host/robots/hookquad/scenarios/
+# hook_shoulder.yaml): the front-left upper leg swung back and in until its
+# hook tooth catches on the body, a joint-space pair. The same assertions as
+# the crossing legs.
+if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
+  add_test(NAME e2e.scenario.hook_shoulder.hookquad
+    COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --
+      "${CMAKE_CURRENT_SOURCE_DIR}/scenario_collision.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
+      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/robot.yaml" hookquad "${PROJECT_SOURCE_DIR}/host/robots/hookquad/hookquad.urdf"
+      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/scenarios/hook_shoulder.yaml" 15000
+      "${CMAKE_CURRENT_BINARY_DIR}/scenario-hook-shoulder-hookquad")
+  set_tests_properties(e2e.scenario.hook_shoulder.hookquad PROPERTIES LABELS e2e TIMEOUT 600)
+endif()
+
 # Solo-12's front feet crossing (host/robots/solo12/scenarios/
 # crossing_feet.yaml): MuJoCo on the shared meshes, its contacts off (the
 # hulls of base and upper legs overlap at rest; the truth is FCL).

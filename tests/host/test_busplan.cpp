@@ -645,7 +645,7 @@ TEST(CanConfigErrors, JointsAgainstTheModelExitTwo) {
          return replace(t, "{joint: HR_KFE, bus: can1, id: 6", "{joint: HR_KFE, bus: can2, id: 8");
        }(),
        {"can.motors: the motors' rates need 12000 commands per second in all; the gateway sends one motor command "
-        "per 100 µs tick (10000 per second)"}},
+        "per 100 µs tick, at most 9500 per second"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.fragments[0]);

@@ -115,7 +115,7 @@ hycol_gw_config mit_config() {
     mo.zero_offset = 0.0f;
     mo.gear_ratio = 1.0f;
     mo.torque_limit = 5.0f;
-    mo.period_us = 1200;  // 12 motors, one command per tick: each every 12 ticks
+    mo.period_us = 1300;  // 12 motors every 13 ticks: 92 % of the ticks carry a command (95 % at most)
   }
   c.host_command_id = 0x100;
   c.host_state_id = 0x110;
@@ -225,6 +225,12 @@ TEST(Gateway, InitRefusesContradictoryConfigurations) {
   EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].gear_ratio = 0.0f; }));
   EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].torque_limit = NAN; }));
   EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].period_us = 50; }));   // faster than the tick
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].period_us = 20000000u; }));  // beyond 10 s
+  // One command per tick at most 95 % of the ticks: 11 motors every 13
+  // ticks and one every 2 ticks is 1.35.
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motors[0].period_us = 200; }));
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.reply_timeout_us = 20000000u; }));
+  EXPECT_TRUE(refused([](hycol_gw_config& c) { c.max_extrapolation_us = c.reply_timeout_us + 1; }));
   EXPECT_TRUE(refused([](hycol_gw_config& c) { c.motor_count = 11; }));            // the model has 12 joints
   EXPECT_TRUE(refused([](hycol_gw_config& c) { c.damping_fraction = 1.5f; }));
   EXPECT_TRUE(refused([](hycol_gw_config& c) { c.rearm_ticks = 0; }));
@@ -247,8 +253,10 @@ TEST(Gateway, BootsWaitsForEveryDriverAndArmsOnlyOnRequest) {
   w.run(40);
   EXPECT_EQ(w.gw.state, HYCOL_GW_WAIT_DRIVERS) << "no ARM request: stays waiting";
   EXPECT_TRUE(w.board.fault_led);
+  // The flag arrives with the controller's next frames, read one a tick
+  // (after those already queued): within a few ticks.
   w.host_flags = HYCOL_HOST_ARM;
-  w.run(2);
+  w.run(5);
   EXPECT_EQ(w.gw.state, HYCOL_GW_ARMED);
   EXPECT_FALSE(w.board.fault_led);
   EXPECT_EQ(w.gw.latched, 0u);
@@ -263,9 +271,16 @@ TEST(Gateway, ArmingNeedsEveryDriverFreshForRearmTicks) {
   w.run(60);
   EXPECT_EQ(w.gw.state, HYCOL_GW_WAIT_DRIVERS) << "joint 7 never answered";
   w.mute[7] = false;
-  w.run(3);
+  // Joint 7's first reply (its motor is commanded once a period).
+  const uint64_t before = w.gw.joint[7].time_us;
+  for (int k = 0; k < 20 && w.gw.joint[7].time_us == before; ++k) w.tick();
+  ASSERT_NE(w.gw.joint[7].time_us, before);
+  ASSERT_EQ(w.gw.state, HYCOL_GW_WAIT_DRIVERS);
+  // Fresh since then: not armed before rearm_ticks ticks' time, armed just after.
+  const int rearm = static_cast<int>(w.config.rearm_ticks);
+  w.run(rearm - 2);
   EXPECT_EQ(w.gw.state, HYCOL_GW_WAIT_DRIVERS) << "answering for fewer than rearm_ticks";
-  w.run(30);
+  w.run(4);
   EXPECT_EQ(w.gw.state, HYCOL_GW_ARMED);
 }
 
@@ -354,7 +369,7 @@ TEST(Gateway, LostDriverGetsItsStopTheOthersDamp) {
   EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
   EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_REPLY_TIMEOUT, 0u);
   bool stopped = false, damped = false;
-  for (int k = 0; k < 10; ++k) {
+  for (int k = 0; k < 13; ++k) {  // a period: every motor commanded once
     w.tick();
     for (const hycol_can_frame& f : w.last_sent[0]) {
       const hycol_gw_motor* mo = w.motor_for(0, static_cast<uint8_t>(f.id));
@@ -584,7 +599,23 @@ TEST(HostLink, MalformedCommandsAreRefusedAndWriteNothing) {
     std::memset(&h, 0x5A, sizeof h);
     EXPECT_EQ(hycol_host_decode_command_into(&frame, 12, &h, joints), rc);
     for (const auto& j : joints) EXPECT_EQ(std::memcmp(&j, &c0.joint[0], sizeof j), 0);
+    int16_t counts[12 * HYCOL_HOST_COUNTS_PER_JOINT];
+    std::memset(counts, 0x5A, sizeof counts);
+    EXPECT_EQ(hycol_host_decode_command_counts(&frame, 12, &h, counts), rc);
+    for (const int16_t n : counts) EXPECT_EQ(n, 0x5A5A);
   }
+  // A good frame: its counts as they are, at 5·first.
+  int16_t counts[12 * HYCOL_HOST_COUNTS_PER_JOINT] = {};
+  hycol_can_frame later = host_command_frame(6, 6, 0.25f);
+  hycol_host_command_header h;
+  ASSERT_EQ(hycol_host_decode_command_counts(&later, 12, &h, counts), HYCOL_CAN_OK);
+  hycol_host_command decoded;
+  ASSERT_EQ(hycol_host_decode_command(&later, 12, &decoded), HYCOL_CAN_OK);
+  for (int k = 0; k < 6; ++k) {
+    const hycol_host_joint_command j = hycol_host_joint_from_counts(&counts[5 * (6 + k)]);
+    EXPECT_EQ(std::memcmp(&j, &decoded.joint[k], sizeof j), 0) << k;
+  }
+  for (int i = 0; i < 30; ++i) EXPECT_EQ(counts[i], 0) << i;  // joints 0..5 untouched
 }
 
 TEST(HostLink, StateFrameInPlaceIsTheEncodedOne) {
@@ -648,8 +679,8 @@ TEST(Gateway, RunsAcrossTheWrapOfTheClocksLow32Bits) {
   }
   EXPECT_EQ(w.gw.latched, 0u);
   EXPECT_EQ(w.gw.deadline_misses, 0u);
-  // 12 motors every 12 ticks: a command in every tick.
-  EXPECT_EQ(commands, ticks);
+  // 12 motors every 13 ticks: 12 commands in every 13 ticks.
+  EXPECT_NEAR(commands, ticks * 12 / 13, 12);
 }
 
 TEST(Gateway, ExtrapolatesTheStateByItsVelocity) {
@@ -692,13 +723,71 @@ TEST(Gateway, HostStateAndTelemetryFrames) {
       ++states;
     } else if (f.id == w.config.telemetry_id) {
       EXPECT_EQ(f.data[0], HYCOL_GW_ARMED);
-      EXPECT_NE(f.data[18], 0xFF) << "smallest capsule distance reported";
+      // The standing robot's distances do not change: the search spread over
+      // ticks finds what one pass over every pair finds, per class.
+      const uint32_t capsules = hycol_hookquad_f32.capsule_pair_count;
+      const uint32_t pairs = capsules + hycol_hookquad_f32.joint_space_pair_count;
+      ASSERT_GT(pairs, 2 * HYCOL_GW_TELEMETRY_PAIRS_PER_TICK) << "the search spans ticks";
+      const uint32_t bounds[3] = {0, capsules, pairs};
+      // (The drives' zero velocity is not exactly 0 in MIT counts: the
+      // extrapolated distances move by micrometres, and near-equal pairs
+      // may trade places; what is reported is the smallest, to 0.1 mm.)
+      for (int k = 0; k < 2; ++k) {
+        uint32_t at = bounds[k];
+        for (uint32_t p = bounds[k]; p < bounds[k + 1]; ++p)
+          if (w.gw.data.distance[p] < w.gw.data.distance[at]) at = p;
+        const uint32_t reported = f.data[18 + 4 * k];
+        ASSERT_GE(reported, bounds[k]) << "class " << k;
+        ASSERT_LT(reported, bounds[k + 1]) << "class " << k;
+        EXPECT_NEAR(w.gw.data.distance[reported], w.gw.data.distance[at], 1e-4f) << "class " << k;
+        const int16_t n = static_cast<int16_t>(f.data[16 + 4 * k] | (f.data[17 + 4 * k] << 8));
+        EXPECT_NEAR(n * 1e-4f, w.gw.data.distance[at], 1.5e-4f) << "class " << k;
+      }
       ++telemetry;
     }
   }
   // 12 ms: a state frame every 500 µs (two per 1 ms period), telemetry every 10 ms.
-  EXPECT_NEAR(states, 24, 2);
-  EXPECT_NEAR(telemetry, 1, 1);
+  EXPECT_NEAR(states, 24, 1);
+  EXPECT_GE(telemetry, 1);
+  EXPECT_LE(telemetry, 2);
+}
+
+// Unequal periods (4 to 32 ticks, 91 % of the ticks): every motor gets its
+// rate exactly, never two commands in a tick, and a stalled clock restarts
+// the phases instead of sending back to back.
+TEST(Gateway, UnequalPeriodsKeepEveryRateAndOneCommandPerTick) {
+  World w;
+  const uint32_t ticks_of[12] = {4, 8, 8, 16, 16, 16, 16, 32, 32, 32, 32, 32};
+  for (int m = 0; m < 12; ++m) w.config.motors[m].period_us = ticks_of[m] * kTick;
+  w.config.reply_timeout_us = 5000;  // beyond the longest period, 3.2 ms
+  ASSERT_EQ(w.init(), 0);
+  w.host_flags = HYCOL_HOST_ARM;
+  w.run(120);  // every motor's first reply within 32 ticks, then rearm_ticks
+  w.host_flags = 0;
+  ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
+  int sent[12] = {};
+  const int window = 3200;  // 100 periods of the longest
+  for (int k = 0; k < window; ++k) {
+    w.tick();
+    ASSERT_LE(w.last_sent[0].size() + w.last_sent[1].size(), 1u) << "tick " << k;
+    for (uint8_t bus = 0; bus < 2; ++bus)
+      for (const hycol_can_frame& f : w.last_sent[bus]) {
+        const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
+        ASSERT_NE(mo, nullptr);
+        ++sent[mo->joint];
+      }
+  }
+  for (int m = 0; m < 12; ++m) EXPECT_NEAR(sent[m], window / static_cast<int>(ticks_of[m]), 1) << m;
+  EXPECT_EQ(w.gw.state, HYCOL_GW_ARMED);
+  // 8 ms without a tick (beyond the 5 ms reply timeout): SAFE, and after it
+  // one command a tick, the phases started again.
+  w.board.now += 8000;
+  for (int k = 0; k < 100; ++k) {
+    w.tick();
+    ASSERT_LE(w.last_sent[0].size() + w.last_sent[1].size(), 1u) << "tick " << k << " after the gap";
+  }
+  EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
+  EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_REPLY_TIMEOUT, 0u);
 }
 
 TEST(Gateway, RefusedSendsAreCountedFaults) {

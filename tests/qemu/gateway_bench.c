@@ -18,7 +18,7 @@
  *            in a tick, every motor is due and so are the state frames
  *            and telemetry: the tick's upper bound;
  *   backlog  every bus holds BACKLOG frames, as after a late tick: the loop
- *            still reads one per bus (HYCOL_GW_RX_PER_TICK).
+ *            still reads one from the motor buses and one from the host bus.
  * The loop's share of a tick is the tick minus one model evaluation on the
  * same inputs (the extrapolated state the tick evaluated), counted right
  * after it. Prints a GATEWAY line per phase; exits 1 when the loop's worst

@@ -265,7 +265,7 @@ int32_t hycol_moteus_fill_position(hycol_moteus_position_layout* layout,
    * each value come with the layout, and the common case (an integer
    * register, the value inside its range) costs one product, one comparison
    * and the rounding. Values are written as they are converted: on error the
-   * frame is not to be sent (the next fill rewrites every value). */
+   * frame is not to be sent (the next fill rewrites every value it writes). */
   for (uint32_t i = 0; i < filled; ++i) {
     const uint32_t width = layout->width[i];
     if (width == 0u) continue;

@@ -88,10 +88,9 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
     gw->joint[j].stale = true; /* until its first reply */
     gw->joint[j].host = hycol_host_state_counts(nan, nan, nan);
   }
-  for (uint8_t bus = 0; bus < c->bus_count; ++bus)
-    if (bus != c->host_bus) gw->motor_bus[gw->motor_bus_count++] = bus;
   for (uint32_t m = 0; m < c->motor_count; ++m) {
     const hycol_gw_motor* mo = &c->motors[m];
+    if (gw->bus_motor_count[mo->bus] == 0u) gw->motor_bus[gw->motor_bus_count++] = mo->bus; /* in order of first motor */
     gw->bus_motor[mo->bus][gw->bus_motor_count[mo->bus]++] = (uint8_t)m;
     gw->motor_by_id[mo->bus][mo->id] = (uint8_t)m; /* ids are unique per bus (hycol_gw_config_check) */
     /* The joint <-> motor conversions as one factor each (direction, gear
@@ -126,7 +125,6 @@ static bool joint_in_range(float q, float v, float tau) {
   return fabsf(q) <= HYCOL_MAX_ABS_Q && fabsf(v) <= HYCOL_MAX_ABS_V && is_finite(tau);
 }
 
-/* A driver's state, motor side, into the joint's. */
 /* A driver's state, motor side (rad or rev by protocol: the motor's
  * factors say), into the joint's. */
 static void store_state(hycol_gateway* gw, uint32_t m, float q_m, float v_m, float t_m, uint64_t now) {
@@ -142,7 +140,7 @@ static void store_state(hycol_gateway* gw, uint32_t m, float q_m, float v_m, flo
   s->q = q;
   s->v = v;
   s->tau = tau;
-  if (s->stale) s->fresh_since_us = gw->last_fresh_since_us = now; /* now: the latest */
+  if (s->stale) gw->last_fresh_since_us = now; /* fresh again: the latest such time of all joints */
   s->host = hycol_host_state_counts(q, v, tau);
   s->time_us = now;
   s->seen = true;
@@ -226,7 +224,7 @@ static bool receive_frame(hycol_gateway* gw, const hycol_board* b, uint8_t bus, 
   return true;
 }
 
-/* One frame from the motor buses (HYCOL_GW_RX_PER_TICK), the buses taking
+/* One frame from the motor buses a tick, the buses taking
  * turns to be asked first: the replies are at most one per tick in all (one
  * command per tick), and with the phases of start_schedule two buses'
  * replies rarely fall in the same tick; when they do, one waits a tick in
@@ -501,7 +499,11 @@ static void reschedule(hycol_gateway* gw, uint32_t m) {
 static void send_motor(hycol_gateway* gw, const hycol_board* b, uint32_t now) {
   const hycol_gw_config* c = gw->config;
   const uint32_t m = gw->due_order[gw->due_head];
-  if ((int32_t)(now - gw->next_send_us[m]) < 0) return; /* modulo 2^32: negative, not yet due */
+  /* Modulo 2^32 (times within 2^31 µs of now: the periods are capped,
+   * hycol_gw_config_check, and a long gap restarts the schedule,
+   * hycol_gw_tick): negative, not yet due. Half a tick early counts as due: a
+   * tick whose clock reads a little early still sends on its phase. */
+  if ((int32_t)(now + gw->config->tick_us / 2u - gw->next_send_us[m]) < 0) return;
   const hycol_gw_motor* mo = &c->motors[m];
   const joint_command jc = command_for(gw, m);
   hycol_can_frame f;
@@ -515,8 +517,8 @@ static void send_motor(hycol_gateway* gw, const hycol_board* b, uint32_t now) {
     send(gw, b, mo->bus, out);
   }
   gw->next_send_us[m] += mo->period_us;
-  /* More than a period behind (the clock jumped, ticks were lost): start
-   * again from now rather than send back to back. */
+  /* A period or more behind (ticks were lost): start again from now rather
+   * than send back to back. */
   if ((int32_t)(now - gw->next_send_us[m]) >= 0) gw->next_send_us[m] = now + mo->period_us;
   reschedule(gw, m);
 }
@@ -542,7 +544,11 @@ static bool send_host_state(hycol_gateway* gw, const hycol_board* b, uint64_t no
   }
   send(gw, b, c->host_bus, &f);
   gw->state_frame = (uint8_t)(gw->state_frame + 1u < frames ? gw->state_frame + 1u : 0u);
-  gw->next_state_us = now + c->state_period_us / frames;
+  /* Keep the phase (a frame sent a tick late does not delay the next), and
+   * start again from now when a whole period behind. */
+  const uint64_t step = c->state_period_us / frames;
+  gw->next_state_us += step;
+  if (gw->next_state_us + step <= now) gw->next_state_us = now + step;
   return true;
 }
 
@@ -561,7 +567,8 @@ static bool send_telemetry(hycol_gateway* gw, const hycol_board* b, uint64_t now
   }
   if (gw->telemetry_step == 0u) {
     if (now < gw->next_telemetry_us) return false;
-    gw->next_telemetry_us = now + c->telemetry_period_us;
+    gw->next_telemetry_us += c->telemetry_period_us; /* the phase kept, as for the state frames */
+    if (gw->next_telemetry_us + c->telemetry_period_us <= now) gw->next_telemetry_us = now + c->telemetry_period_us;
     gw->telemetry_step = 1u;
     gw->telemetry_pair = 0u;
     gw->telemetry_valid = true;
@@ -605,7 +612,15 @@ static bool send_telemetry(hycol_gateway* gw, const hycol_board* b, uint64_t now
 
 void hycol_gw_tick(hycol_gateway* gw, const hycol_board* b) {
   const uint64_t now = b->now_us(b->context);
-  if (gw->ticks > 0u && now - gw->last_tick_us > 2u * (uint64_t)gw->config->tick_us) ++gw->deadline_misses;
+  const uint64_t gap = now - gw->last_tick_us;
+  if (gw->ticks > 0u && gap > 2u * (uint64_t)gw->config->tick_us) ++gw->deadline_misses;
+  if (gw->ticks > 0u && gap > (uint64_t)gw->config->reply_timeout_us) {
+    /* A gap longer than any state may age (a stopped clock, a debugger):
+     * every state is stale, whatever its 32-bit age says, and the motors'
+     * phases start again from now. */
+    for (uint32_t j = 0; j < gw->config->motor_count; ++j) gw->joint[j].stale = true;
+    gw->schedule_started = false;
+  }
   gw->last_tick_us = now;
   ++gw->ticks;
   if (!gw->schedule_started) start_schedule(gw, (uint32_t)now);

@@ -17,7 +17,7 @@ static bool motor_ok(const hycol_gw_config* c, const hycol_gw_motor* mo, uint32_
   if (mo->joint >= joint_count || mo->bus >= c->bus_count || mo->bus == c->host_bus || mo->protocol > HYCOL_GW_MOTEUS ||
       (mo->direction != 1.0f && mo->direction != -1.0f) || !is_finite(mo->zero_offset) ||
       !is_finite(mo->gear_ratio) || !(mo->gear_ratio > 0.0f) || !is_finite(mo->torque_limit) ||
-      !(mo->torque_limit > 0.0f) || mo->period_us < c->tick_us)
+      !(mo->torque_limit > 0.0f) || mo->period_us < c->tick_us || mo->period_us > HYCOL_GW_MAX_PERIOD_US)
     return false;
   if (mo->protocol == HYCOL_GW_MOTEUS)
     return mo->id <= 0x7Fu && c->buses[mo->bus].fd == 1u && is_finite(mo->moteus_kp) && mo->moteus_kp > 0.0f &&
@@ -31,7 +31,8 @@ int32_t hycol_gw_config_check(const hycol_gw_config* c, uint32_t joint_count) {
   if (c == NULL) return HYCOL_GW_ERR_ARGUMENT;
   if (c->motor_count == 0u || c->motor_count > HYCOL_GW_MAX_MOTORS || c->motor_count != joint_count ||
       c->bus_count < 2u || c->bus_count > HYCOL_GW_MAX_BUSES || c->host_bus >= c->bus_count || c->tick_us == 0u ||
-      c->host_timeout_us == 0u || c->reply_timeout_us == 0u || c->state_period_us < c->tick_us ||
+      c->host_timeout_us == 0u || c->reply_timeout_us == 0u || c->reply_timeout_us > HYCOL_GW_MAX_PERIOD_US ||
+      c->max_extrapolation_us > c->reply_timeout_us || c->state_period_us < c->tick_us ||
       c->telemetry_period_us < c->tick_us || c->rearm_ticks == 0u || !is_finite(c->kd_safe) || c->kd_safe < 0.0f ||
       !(c->damping_fraction >= 0.0f && c->damping_fraction <= 1.0f) || c->moteus_source > 0x7Fu)
     return HYCOL_GW_ERR_CONFIG;
@@ -39,9 +40,8 @@ int32_t hycol_gw_config_check(const hycol_gw_config* c, uint32_t joint_count) {
     if (!bus_ok(&c->buses[b])) return HYCOL_GW_ERR_CONFIG;
   if (c->buses[c->host_bus].fd != 1u) return HYCOL_GW_ERR_CONFIG;
   uint32_t joints_seen = 0;
-  /* Commands per tick in millionths, each rounded down: twelve motors at
-   * exactly one command per tick in all (period 12 ticks) pass, and the
-   * most the rounding can hide is a millionth per motor. */
+  /* Commands per tick in millionths, each rounded down: the most the
+   * rounding can hide is a millionth per motor. */
   uint64_t commands_ppm = 0;
   for (uint32_t m = 0; m < c->motor_count; ++m) {
     const hycol_gw_motor* mo = &c->motors[m];
@@ -54,8 +54,9 @@ int32_t hycol_gw_config_check(const hycol_gw_config* c, uint32_t joint_count) {
     commands_ppm += (uint64_t)c->tick_us * 1000000u / mo->period_us;
   }
   /* The gateway sends one motor command per tick (docs/gateway.md, "Work
-   * per tick"): the motors' rates sum to at most the tick rate. */
-  if (commands_ppm > 1000000u) return HYCOL_GW_ERR_CONFIG;
+   * per tick"): the motors' rates sum to at most 95 % of the tick rate, a
+   * slot in twenty free for catching up after a late tick. */
+  if (commands_ppm > 950000u) return HYCOL_GW_ERR_CONFIG;
   return 0;
 }
 

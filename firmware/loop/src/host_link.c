@@ -36,19 +36,6 @@ static int32_t to_count(float x, float lsb, int16_t* out) {
   return HYCOL_CAN_OK;
 }
 
-/* Saturating count for reports: NaN becomes the "no value" count. A
- * multiplication by the counts per unit, not a division by the LSB: VDIV
- * costs 14 cycles on a Cortex-M4F and this runs for every joint of every
- * state frame. The nearest count is floor(c + 1/2), taken as a truncation
- * of a positive number (c + 32768.5 > 0 inside the range): one add and one
- * conversion, no branch on the sign. Halves round up (-2.5 counts: -2). */
-static uint16_t to_count_saturated(float x, float per_unit) {
-  const float c = x * per_unit;
-  if (__builtin_expect(fabsf(c) < 32767.0f, 1)) return (uint16_t)((int32_t)(c + 32768.5f) - 32768);
-  if (x != x) return (uint16_t)HYCOL_HOST_NO_VALUE;
-  return c > 0.0f ? 32767u : (uint16_t)-32767;
-}
-
 /* The count at p, in the frame's byte order (little-endian): one halfword
  * load on a little-endian core (the gateway decodes a host frame every other
  * tick), byte by byte elsewhere. */
@@ -188,14 +175,6 @@ void hycol_host_state_header(hycol_can_frame* out, uint32_t id, uint8_t first, u
    * unused rest is cleared. */
   const uint32_t used = STATE_HEADER + STATE_STRIDE * (uint32_t)count;
   memset(out->data + used, 0, HYCOL_CAN_MAX_LEN - used);
-}
-
-hycol_host_joint_counts hycol_host_state_counts(float q, float v, float tau) {
-  hycol_host_joint_counts n;
-  n.q_v = (uint32_t)to_count_saturated(q, 1.0f / HYCOL_HOST_Q_LSB) |
-          ((uint32_t)to_count_saturated(v, 1.0f / HYCOL_HOST_V_LSB) << 16);
-  n.tau = to_count_saturated(tau, 1.0f / HYCOL_HOST_TAU_LSB);
-  return n;
 }
 
 void hycol_host_state_joint(hycol_can_frame* out, uint32_t k, float q, float v, float tau, uint32_t age_us) {

@@ -202,6 +202,10 @@ struct CanPlan {
 // The gateway's tick (hycol_gw_config.tick_us): motor commands, host state
 // and telemetry frames leave on tick boundaries.
 constexpr std::uint32_t kGatewayTickUs = 100;
+// The share of the ticks the motors' commands may take (hycol_gw_config_check
+// refuses more): a slot in twenty stays free, so that a late or lost tick's
+// command is caught up rather than pushing every later one back for good.
+constexpr double kGatewayCommandShare = 0.95;
 // moteus query reply: mode, position, velocity, torque as int16 (3 + 8
 // bytes), voltage, temperature, fault as int8 (2 + 3): 16 bytes.
 constexpr int kMoteusReplyBytes = 16;

@@ -47,12 +47,6 @@
 extern "C" {
 #endif
 
-/* Frames read per tick: one from the motor buses (in turn) and one from the
- * host bus. The motor buses carry fewer replies than there are ticks (one
- * command per tick in all, hycol busplan), the host bus less than one
- * 64-byte frame per tick: the controllers' receive FIFOs keep the rest for
- * the next tick, and a tick's work stays bounded whatever arrives. */
-#define HYCOL_GW_RX_PER_TICK 1
 /* Telemetry's closest pairs are found over a few ticks, this many pairs a
  * tick, so that no tick does the whole search (docs/gateway.md). */
 #define HYCOL_GW_TELEMETRY_PAIRS_PER_TICK 16u
@@ -86,7 +80,6 @@ typedef struct {
   bool seen;             /* at least one reply since boot */
   bool stale;            /* no reply yet, or none within reply_timeout_us (the tick's ages are 32-bit
                             differences: a wrapped one never looks fresh) */
-  uint64_t fresh_since_us; /* the first reply after it was stale: fresh without a gap since */
   hycol_host_joint_counts host; /* q, v, tau as the host state frame carries them (converted on arrival) */
 } hycol_gw_joint_state;
 
@@ -139,12 +132,13 @@ typedef struct {
   bool host_fresh; /* every joint commanded, the oldest command no older than host_timeout_us */
   bool all_seen;                       /* every joint has been heard from since boot */
   bool all_fresh;                      /* every joint's state fresh (state_ok) */
-  uint64_t last_fresh_since_us; /* the latest of the joints' fresh_since_us: every joint fresh since then if all_fresh */
+  uint64_t last_fresh_since_us; /* the latest first reply after a joint was stale: if all_fresh, every joint
+                                   has been fresh without a gap since */
   /* Per bus, from the configuration (init): its motors in configuration
    * order. */
   uint8_t bus_motor[HYCOL_GW_MAX_BUSES][HYCOL_GW_MAX_MOTORS];
   uint8_t bus_motor_count[HYCOL_GW_MAX_BUSES];
-  uint8_t motor_bus[HYCOL_GW_MAX_BUSES]; /* the buses with motors, in order */
+  uint8_t motor_bus[HYCOL_GW_MAX_BUSES]; /* the buses with motors, in order of their first motor */
   uint8_t motor_bus_count;
   uint8_t next_rx_bus; /* index in motor_bus of the bus read first next tick */
   uint8_t motor_by_id[HYCOL_GW_MAX_BUSES][256]; /* the motor with that id on that bus; 0xFF: none */

@@ -68,15 +68,21 @@ typedef struct {
 } hycol_gw_config;
 
 /* Errors (the configuration is refused; the gateway must not run). */
+/* The longest motor period and reply timeout: the tick's due times and ages
+ * are 32-bit µs differences, good within 2^31 µs; 10 s leaves them far
+ * inside it. */
+#define HYCOL_GW_MAX_PERIOD_US 10000000u
+
 #define HYCOL_GW_ERR_ARGUMENT (-1)
 #define HYCOL_GW_ERR_CONFIG (-2)
 #define HYCOL_GW_ERR_CRC (-3)  /* crc32 is not the configuration's */
 #define HYCOL_GW_ERR_HASH (-4) /* content_hash is not the model's: tables and configuration of different generations */
 
 /* Counts, indices and ranges: a joint per motor of a model with joint_count
- * joints, ids unique per bus, the host bus FD, periods not below the tick
- * and the motors' rates summing to at most one command per tick, every
- * float finite. 0 or HYCOL_GW_ERR_ARGUMENT / HYCOL_GW_ERR_CONFIG. */
+ * joints, ids unique per bus, the host bus FD, periods from a tick to
+ * HYCOL_GW_MAX_PERIOD_US and the motors' rates summing to at most 95 % of
+ * one command per tick, the reply timeout at most HYCOL_GW_MAX_PERIOD_US and
+ * the extrapolation within it, every float finite. 0 or HYCOL_GW_ERR_ARGUMENT / HYCOL_GW_ERR_CONFIG. */
 int32_t hycol_gw_config_check(const hycol_gw_config* config, uint32_t joint_count);
 
 /* CRC-32 (the zlib crc32, as the model tables') of the configuration's

@@ -112,7 +112,29 @@ typedef struct {
   uint32_t q_v;   /* position count | velocity count << 16 */
   uint16_t tau;   /* torque count */
 } hycol_host_joint_counts;
-hycol_host_joint_counts hycol_host_state_counts(float q, float v, float tau);
+/* Saturating count for reports: NaN becomes the "no value" count. A
+ * multiplication by the counts per unit, not a division by the LSB: VDIV
+ * costs 14 cycles on a Cortex-M4F and this runs for every joint of every
+ * state frame. The nearest count is floor(c + 1/2), taken as a truncation
+ * of a positive number (c + 32768.5 > 0 inside the range): one add and one
+ * conversion, no branch on the sign. Halves round up (-2.5 counts: -2), and
+ * the sum's step of 1/256 count makes values within 1/512 of a half round
+ * up too: a report, off by at most one count there. */
+static inline uint16_t hycol_host_count_saturated(float x, float per_unit) {
+  const float c = x * per_unit;
+  if (__builtin_expect(__builtin_fabsf(c) < 32767.0f, 1)) return (uint16_t)((int32_t)(c + 32768.5f) - 32768);
+  if (x != x) return (uint16_t)HYCOL_HOST_NO_VALUE;
+  return c > 0.0f ? 32767u : (uint16_t)-32767;
+}
+
+/* Inline: the gateway converts every driver reply. */
+static inline hycol_host_joint_counts hycol_host_state_counts(float q, float v, float tau) {
+  hycol_host_joint_counts n;
+  n.q_v = (uint32_t)hycol_host_count_saturated(q, 1.0f / HYCOL_HOST_Q_LSB) |
+          ((uint32_t)hycol_host_count_saturated(v, 1.0f / HYCOL_HOST_V_LSB) << 16);
+  n.tau = hycol_host_count_saturated(tau, 1.0f / HYCOL_HOST_TAU_LSB);
+  return n;
+}
 /* Inline: the gateway writes six joints per state frame. Age in 10 µs units,
  * saturated at 0xFFFF. */
 static inline void hycol_host_state_joint_counts(hycol_can_frame* out, uint32_t k, hycol_host_joint_counts counts,
