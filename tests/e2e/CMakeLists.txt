@@ -4,6 +4,31 @@
 # sanitizer run: ASan aborts inside user-mode Linux (../shared/NOTES.md); the
 # same code runs there in the host tests (test_gateway, test_socketcan).
 set(uml "${PROJECT_SOURCE_DIR}/boards/linux-vcan/uml-run.sh")
+
+# e2e.scenario.<NAME>.<MODEL>: tests/e2e/scenario_collision.sh on one
+# robot's scenario (a collision without the safety layer, none with it), in
+# user-mode Linux on vcan0/vcan1 (FD when the motor buses are) and vcanh.
+#   hycol_e2e_scenario(NAME MODEL ROBOT_YAML URDF SCENARIO TIMEOUT [FD] [ENV VAR=VALUE...])
+function(hycol_e2e_scenario name model robot urdf scenario timeout)
+  cmake_parse_arguments(PARSE_ARGV 6 arg "FD" "" "ENV")
+  if(NOT TARGET hycol-pilot OR NOT TARGET hycol_gateway_${model})
+    return()
+  endif()
+  set(motor_buses --vcan vcan0 --vcan vcan1)
+  if(arg_FD)
+    set(motor_buses --vcan vcan0:fd --vcan vcan1:fd)
+  endif()
+  set(env "")
+  if(arg_ENV)
+    set(env env ${arg_ENV})
+  endif()
+  string(REPLACE "_" "-" out "scenario-${name}-${model}")
+  add_test(NAME e2e.scenario.${name}.${model}
+    COMMAND "${uml}" ${motor_buses} --vcan vcanh:fd -- ${env}
+      "${CMAKE_CURRENT_SOURCE_DIR}/scenario_collision.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
+      "${robot}" ${model} "${urdf}" "${scenario}" 15000 "${CMAKE_CURRENT_BINARY_DIR}/${out}")
+  set_tests_properties(e2e.scenario.${name}.${model} PROPERTIES LABELS e2e TIMEOUT ${timeout})
+endfunction()
 foreach(robot hookquad solo12)
   if(NOT TARGET hycol_gateway_${robot})
     continue()
@@ -47,16 +72,9 @@ endif()
 # The bundled robot's crossing legs (host/robots/hookquad/scenarios/
 # crossing_legs.yaml, 1.5 s): a mesh collision without the safety layer, none
 # with it (#8's goal, the paper's leg-to-leg experiment).
-if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
-  add_test(NAME e2e.scenario.crossing_legs.hookquad
-    COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --
-      "${CMAKE_CURRENT_SOURCE_DIR}/scenario_collision.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
-      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/robot.yaml" hookquad
-      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/hookquad.urdf"
-      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/scenarios/crossing_legs.yaml" 15000
-      "${CMAKE_CURRENT_BINARY_DIR}/scenario-crossing-legs-hookquad")
-  set_tests_properties(e2e.scenario.crossing_legs.hookquad PROPERTIES LABELS e2e TIMEOUT 600)
-endif()
+set(hookquad "${PROJECT_SOURCE_DIR}/host/robots/hookquad")
+hycol_e2e_scenario(crossing_legs hookquad "${hookquad}/robot.yaml" "${hookquad}/hookquad.urdf"
+  "${hookquad}/scenarios/crossing_legs.yaml" 600)
 
 # Losses on vcan: a drive (HAA of the front right leg, joint 3) that stops
 # answering and a controller that falls silent, each at 0.4 s of the stand
@@ -76,28 +94,14 @@ endif()
 # hook_shoulder.yaml): the front-left upper leg swung back and in until its
 # hook tooth catches on the body, a joint-space pair. The same assertions as
 # the crossing legs.
-if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
-  add_test(NAME e2e.scenario.hook_shoulder.hookquad
-    COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --
-      "${CMAKE_CURRENT_SOURCE_DIR}/scenario_collision.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
-      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/robot.yaml" hookquad "${PROJECT_SOURCE_DIR}/host/robots/hookquad/hookquad.urdf"
-      "${PROJECT_SOURCE_DIR}/host/robots/hookquad/scenarios/hook_shoulder.yaml" 15000
-      "${CMAKE_CURRENT_BINARY_DIR}/scenario-hook-shoulder-hookquad")
-  set_tests_properties(e2e.scenario.hook_shoulder.hookquad PROPERTIES LABELS e2e TIMEOUT 600)
-endif()
+hycol_e2e_scenario(hook_shoulder hookquad "${hookquad}/robot.yaml" "${hookquad}/hookquad.urdf"
+  "${hookquad}/scenarios/hook_shoulder.yaml" 600)
 
 # Solo-12's front feet crossing (host/robots/solo12/scenarios/
 # crossing_feet.yaml): MuJoCo on the shared meshes, its contacts off (the
 # hulls of base and upper legs overlap at rest; the truth is FCL).
 set(solo12_urdf "${HYCOL_SHARED_DIR}/robots/example-robot-data/robots/solo_description/robots/solo12.urdf")
-if(TARGET hycol-pilot AND TARGET hycol_gateway_solo12)
-  add_test(NAME e2e.scenario.crossing_feet.solo12
-    COMMAND "${uml}" --vcan vcan0:fd --vcan vcan1:fd --vcan vcanh:fd --
-      env "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --contacts off"
-      "${CMAKE_CURRENT_SOURCE_DIR}/scenario_collision.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
-      "${PROJECT_SOURCE_DIR}/host/robots/solo12/robot.yaml" solo12 "${solo12_urdf}"
-      "${PROJECT_SOURCE_DIR}/host/robots/solo12/scenarios/crossing_feet.yaml" 15000
-      "${CMAKE_CURRENT_BINARY_DIR}/scenario-crossing-feet-solo12")
-  set_tests_properties(e2e.scenario.crossing_feet.solo12 PROPERTIES LABELS e2e TIMEOUT 900)
-endif()
+hycol_e2e_scenario(crossing_feet solo12 "${PROJECT_SOURCE_DIR}/host/robots/solo12/robot.yaml" "${solo12_urdf}"
+  "${PROJECT_SOURCE_DIR}/host/robots/solo12/scenarios/crossing_feet.yaml" 900 FD
+  ENV "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --contacts off")
 

@@ -531,15 +531,19 @@ hycol_can_frame host_command_frame(uint8_t first, uint8_t count, float base) {
   return f;
 }
 
-TEST(HostLink, DecodeIntoWritesOnlyItsJointsAndAgreesWithDecode) {
+TEST(HostLink, DecodeCountsWritesOnlyItsJointsAndAgreesWithDecode) {
   const hycol_can_frame f = host_command_frame(6, 5, 1.25f);
   hycol_host_command c;
   ASSERT_EQ(hycol_host_decode_command(&f, 12, &c), HYCOL_CAN_OK);
-  hycol_host_joint_command joints[12];
-  std::memset(joints, 0x5A, sizeof joints);
-  const hycol_host_joint_command before = joints[0];
+  int16_t counts[12 * HYCOL_HOST_COUNTS_PER_JOINT];
+  std::memset(counts, 0x5A, sizeof counts);
   hycol_host_command_header h;
-  ASSERT_EQ(hycol_host_decode_command_into(&f, 12, &h, joints), HYCOL_CAN_OK);
+  ASSERT_EQ(hycol_host_decode_command_counts(&f, 12, &h, counts), HYCOL_CAN_OK);
+  hycol_host_joint_command joints[12];
+  for (int j = 0; j < 12; ++j) joints[j] = hycol_host_joint_from_counts(&counts[5 * j]);
+  int16_t untouched[HYCOL_HOST_COUNTS_PER_JOINT];
+  std::memset(untouched, 0x5A, sizeof untouched);
+  const hycol_host_joint_command before = hycol_host_joint_from_counts(untouched);
   EXPECT_EQ(h.first, 6);
   EXPECT_EQ(h.count, 5);
   EXPECT_EQ(h.sequence, 7);
@@ -593,16 +597,14 @@ TEST(HostLink, MalformedCommandsAreRefusedAndWriteNothing) {
     const hycol_host_command c0 = c;
     EXPECT_EQ(hycol_host_decode_command(&frame, 12, &c), rc);
     EXPECT_EQ(std::memcmp(&c, &c0, sizeof c), 0);
-    hycol_host_joint_command joints[12];
-    std::memset(joints, 0x5A, sizeof joints);
     hycol_host_command_header h;
     std::memset(&h, 0x5A, sizeof h);
-    EXPECT_EQ(hycol_host_decode_command_into(&frame, 12, &h, joints), rc);
-    for (const auto& j : joints) EXPECT_EQ(std::memcmp(&j, &c0.joint[0], sizeof j), 0);
+    const hycol_host_command_header h0 = h;
     int16_t counts[12 * HYCOL_HOST_COUNTS_PER_JOINT];
     std::memset(counts, 0x5A, sizeof counts);
     EXPECT_EQ(hycol_host_decode_command_counts(&frame, 12, &h, counts), rc);
     for (const int16_t n : counts) EXPECT_EQ(n, 0x5A5A);
+    EXPECT_EQ(std::memcmp(&h, &h0, sizeof h), 0);
   }
   // A good frame: its counts as they are, at 5·first.
   int16_t counts[12 * HYCOL_HOST_COUNTS_PER_JOINT] = {};

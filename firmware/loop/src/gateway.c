@@ -4,20 +4,13 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "bytes.h"
 #include "finite.h"
 
 #define TWO_PI 6.28318530717958647692f
 
 
 static float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
-
-static void put_u32(uint8_t* p, uint32_t v) {
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  memcpy(p, &v, sizeof v); /* the frame's byte order is the core's: one store */
-#else
-  for (uint32_t k = 0; k < 4u; ++k) p[k] = (uint8_t)((v >> (8u * k)) & 0xFFu);
-#endif
-}
 
 /* The pair with the smallest distance among pairs [from, to), or 0xFF when
  * the range is empty. */
@@ -56,6 +49,25 @@ static void fault(hycol_gateway* gw, uint32_t bit) {
   if (gw->state == HYCOL_GW_ARMED || gw->state == HYCOL_GW_WAIT_DRIVERS) gw->state = HYCOL_GW_SAFE;
 }
 
+/* The servo's own command timeout: four reply timeouts. */
+static float moteus_watchdog_s(const hycol_gw_config* c) { return (float)c->reply_timeout_us * 4e-6f; }
+
+/* A moteus motor's position command laid out and filled with the SAFE
+ * values (position NaN: hold; the damping scales), its watchdog written
+ * once and kept (hycol_moteus_keep_watchdog). False when the encoder refuses
+ * the configuration. */
+static bool prepare_moteus(const hycol_gw_config* c, const hycol_gw_motor* mo, hycol_moteus_position_layout* out) {
+  static const hycol_moteus_position_format kFormat = HYCOL_GW_MOTEUS_FORMAT;
+  const hycol_moteus_address addr = {c->moteus_source, mo->id, 0u};
+  const hycol_moteus_position_command hold = {__builtin_nanf(""), 0.0f, 0.0f, c->damping_fraction,
+                                              c->damping_fraction, moteus_watchdog_s(c)};
+  if (hycol_moteus_prepare_position(&addr, &kFormat, true, out) != HYCOL_CAN_OK ||
+      hycol_moteus_fill_position(out, &hold) != HYCOL_CAN_OK)
+    return false;
+  hycol_moteus_keep_watchdog(out);
+  return true;
+}
+
 int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_model_f32* model) {
   if (gw == NULL || c == NULL || model == NULL) return HYCOL_GW_ERR_ARGUMENT;
   const int32_t checked = hycol_gw_config_check(c, model->joint_count);
@@ -64,17 +76,9 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
    * values before anything is written: a configuration its encoder refuses
    * (a watchdog beyond the int16 register's ±32 s, say) is refused here, not
    * at the first command. */
-  static const hycol_moteus_position_format kFormat = HYCOL_GW_MOTEUS_FORMAT;
-  const float watchdog_s = (float)c->reply_timeout_us * 4e-6f;
   for (uint32_t m = 0; m < c->motor_count; ++m) {
-    const hycol_gw_motor* mo = &c->motors[m];
-    if (mo->protocol != HYCOL_GW_MOTEUS) continue;
-    const hycol_moteus_address addr = {c->moteus_source, mo->id, 0u};
-    const hycol_moteus_position_command hold = {__builtin_nanf(""), 0.0f, 0.0f, c->damping_fraction,
-                                                c->damping_fraction, watchdog_s};
     hycol_moteus_position_layout trial;
-    if (hycol_moteus_prepare_position(&addr, &kFormat, true, &trial) != HYCOL_CAN_OK ||
-        hycol_moteus_fill_position(&trial, &hold) != HYCOL_CAN_OK)
+    if (c->motors[m].protocol == HYCOL_GW_MOTEUS && !prepare_moteus(c, &c->motors[m], &trial))
       return HYCOL_GW_ERR_CONFIG;
   }
   memset(gw, 0, sizeof *gw);
@@ -105,16 +109,9 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
     k->tau_from_motor = d * g;
     k->kp_to_motor = mo->protocol == HYCOL_GW_MOTEUS ? TWO_PI / (g * g * mo->moteus_kp) : 1.0f / (g * g);
     k->kd_to_motor = mo->protocol == HYCOL_GW_MOTEUS ? TWO_PI / (g * g * mo->moteus_kd) : 1.0f / (g * g);
-    if (mo->protocol != HYCOL_GW_MOTEUS) continue;
-    const hycol_moteus_address addr = {c->moteus_source, mo->id, 0u};
-    /* As the trial above; the watchdog (four reply timeouts) is written once. */
-    const hycol_moteus_position_command hold = {__builtin_nanf(""), 0.0f, 0.0f, c->damping_fraction,
-                                                c->damping_fraction, watchdog_s};
-    (void)hycol_moteus_prepare_position(&addr, &kFormat, true, &gw->moteus_command[m]);
-    (void)hycol_moteus_fill_position(&gw->moteus_command[m], &hold);
-    hycol_moteus_keep_watchdog(&gw->moteus_command[m]);
+    if (mo->protocol == HYCOL_GW_MOTEUS) (void)prepare_moteus(c, mo, &gw->moteus_command[m]); /* as the trial above */
   }
-  gw->moteus_watchdog_s = watchdog_s;
+  gw->moteus_watchdog_s = moteus_watchdog_s(c);
   return 0;
 }
 

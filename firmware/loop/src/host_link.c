@@ -4,28 +4,13 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "bytes.h"
 #include "finite.h"
 
 #define COMMAND_HEADER 4u
 #define COMMAND_STRIDE 10u
-#define STATE_HEADER 8u
-#define STATE_STRIDE 8u
-
-static int16_t get_i16(const uint8_t* p) { return (int16_t)(uint16_t)((uint16_t)p[0] | (uint16_t)((uint16_t)p[1] << 8)); }
-
-static void put_u16(uint8_t* p, uint16_t v) {
-  p[0] = (uint8_t)(v & 0xFFu);
-  p[1] = (uint8_t)(v >> 8);
-}
-
-static void put_u32(uint8_t* p, uint32_t v) {
-  for (uint32_t k = 0; k < 4u; ++k) p[k] = (uint8_t)((v >> (8u * k)) & 0xFFu);
-}
-
-static uint32_t get_u32(const uint8_t* p) {
-  return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
-}
-
+#define STATE_HEADER HYCOL_HOST_STATE_HEADER_BYTES
+#define STATE_STRIDE HYCOL_HOST_STATE_JOINT_BYTES
 
 /* Nearest count, refused outside the int16 range (and its reserved minimum). */
 static int32_t to_count(float x, float lsb, int16_t* out) {
@@ -34,19 +19,6 @@ static int32_t to_count(float x, float lsb, int16_t* out) {
   if (!(c > -32767.5f && c < 32767.5f)) return HYCOL_CAN_ERR_RANGE;
   *out = (int16_t)(c < 0.0f ? c - 0.5f : c + 0.5f);
   return HYCOL_CAN_OK;
-}
-
-/* The count at p, in the frame's byte order (little-endian): one halfword
- * load on a little-endian core (the gateway decodes a host frame every other
- * tick), byte by byte elsewhere. */
-static int16_t count_at(const uint8_t* p) {
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  int16_t n;
-  memcpy(&n, p, sizeof n);
-  return n;
-#else
-  return get_i16(p);
-#endif
 }
 
 /* Checks the frame and every count before anything is written: 0x8000
@@ -60,8 +32,8 @@ static int32_t check_command(const hycol_can_frame* frame, uint8_t joint_count) 
     return HYCOL_CAN_ERR_RANGE;
   for (uint32_t k = 0; k < count; ++k) {
     const uint8_t* c = d + COMMAND_HEADER + COMMAND_STRIDE * k;
-    if (count_at(c) == HYCOL_HOST_NO_VALUE || count_at(c + 2) == HYCOL_HOST_NO_VALUE || count_at(c + 4) < 0 ||
-        count_at(c + 6) < 0 || count_at(c + 8) == HYCOL_HOST_NO_VALUE)
+    if (get_i16(c) == HYCOL_HOST_NO_VALUE || get_i16(c + 2) == HYCOL_HOST_NO_VALUE || get_i16(c + 4) < 0 ||
+        get_i16(c + 6) < 0 || get_i16(c + 8) == HYCOL_HOST_NO_VALUE)
       return HYCOL_CAN_ERR_RANGE;
   }
   return HYCOL_CAN_OK;
@@ -71,12 +43,9 @@ static int32_t check_command(const hycol_can_frame* frame, uint8_t joint_count) 
 static void put_joints(const uint8_t* d, uint32_t count, hycol_host_joint_command* out) {
   for (uint32_t k = 0; k < count; ++k) {
     const uint8_t* c = d + COMMAND_HEADER + COMMAND_STRIDE * k;
-    hycol_host_joint_command* j = &out[k];
-    j->q = (float)count_at(c) * HYCOL_HOST_Q_LSB;
-    j->v = (float)count_at(c + 2) * HYCOL_HOST_V_LSB;
-    j->kp = (float)count_at(c + 4) * HYCOL_HOST_KP_LSB;
-    j->kd = (float)count_at(c + 6) * HYCOL_HOST_KD_LSB;
-    j->tau = (float)count_at(c + 8) * HYCOL_HOST_TAU_LSB;
+    int16_t n[HYCOL_HOST_COUNTS_PER_JOINT];
+    for (uint32_t v = 0; v < HYCOL_HOST_COUNTS_PER_JOINT; ++v) n[v] = get_i16(c + 2u * v);
+    out[k] = hycol_host_joint_from_counts(n);
   }
 }
 
@@ -102,16 +71,6 @@ int32_t hycol_host_decode_command(const hycol_can_frame* frame, uint8_t joint_co
     hycol_host_joint_command* j = &out->joint[k];
     j->q = j->v = j->kp = j->kd = j->tau = 0.0f;
   }
-  return HYCOL_CAN_OK;
-}
-
-int32_t hycol_host_decode_command_into(const hycol_can_frame* frame, uint8_t joint_count,
-                                       hycol_host_command_header* header, hycol_host_joint_command* joints) {
-  if (frame == NULL || header == NULL || joints == NULL) return HYCOL_CAN_ERR_ARGUMENT;
-  const int32_t rc = check_command(frame, joint_count);
-  if (rc != HYCOL_CAN_OK) return rc;
-  put_header(frame->data, header);
-  put_joints(frame->data, header->count, joints + header->first);
   return HYCOL_CAN_OK;
 }
 

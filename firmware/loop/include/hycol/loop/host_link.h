@@ -31,6 +31,9 @@ extern "C" {
 #define HYCOL_HOST_ARM 0x01u
 #define HYCOL_HOST_CLEAR_FAULTS 0x02u
 #define HYCOL_HOST_NO_VALUE (-32768)
+/* The state frame: an 8-byte header, then 8 bytes a joint (docs/can.md). */
+#define HYCOL_HOST_STATE_HEADER_BYTES 8u
+#define HYCOL_HOST_STATE_JOINT_BYTES 8u
 
 /* LSBs: ±6.55 rad, ±65.5 rad/s, 0..655 N·m/rad, 0..6.55 N·m·s/rad, ±32.8 N·m. */
 #define HYCOL_HOST_Q_LSB 2e-4f
@@ -67,14 +70,9 @@ typedef struct {
   uint8_t first, count, sequence, flags;
 } hycol_host_command_header;
 
-/* The same check, with the joints written straight into the caller's
- * per-joint array: joints[first .. first + count) of joint_count (the
- * gateway's commands, no copy in between). On error nothing is written. */
-int32_t hycol_host_decode_command_into(const hycol_can_frame* frame, uint8_t joint_count,
-                                       hycol_host_command_header* header, hycol_host_joint_command* joints);
-
 /* The same checks, then the joints' counts copied as they are, five int16
- * per joint (q, v, kp, kd, τ, in the frame's order), to counts + 5·first:
+ * per joint (q, v, kp, kd, τ, in the frame's order), to counts + 5·first
+ * (the header into *header). On error nothing is written:
  * for a receiver that converts only the joint it uses next (the gateway,
  * one motor command per tick). */
 #define HYCOL_HOST_COUNTS_PER_JOINT 5u
@@ -140,7 +138,7 @@ static inline hycol_host_joint_counts hycol_host_state_counts(float q, float v, 
 static inline void hycol_host_state_joint_counts(hycol_can_frame* out, uint32_t k, hycol_host_joint_counts counts,
                                                  uint32_t age_us) {
   if (k >= HYCOL_HOST_JOINTS_PER_FRAME) return;
-  uint8_t* p = out->data + 8u + 8u * k; /* after the 8-byte header, 8 bytes a joint */
+  uint8_t* p = out->data + HYCOL_HOST_STATE_HEADER_BYTES + HYCOL_HOST_STATE_JOINT_BYTES * k;
   const uint32_t age = age_us / 10u;
   const uint32_t w[2] = {counts.q_v, (uint32_t)counts.tau | ((age > 0xFFFFu ? 0xFFFFu : age) << 16)};
   for (uint32_t i = 0; i < 2u; ++i) { /* little-endian words: one store each on a little-endian core */
