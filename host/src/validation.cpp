@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <atomic>
 #include <mutex>
 
@@ -218,43 +219,76 @@ TrajectoryResult check_trajectory(const Robot& robot, const SafetyModelDescripti
   return result;
 }
 
-std::vector<std::vector<double>> read_trajectory_csv(const std::string& path, const std::vector<std::string>& joints) {
+namespace {
+
+void split_csv_line(const std::string& line, std::vector<std::string>& cells) {
+  cells.clear();
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (!cells.empty() && !cells.back().empty() && cells.back().back() == '\r') cells.back().pop_back();
+}
+
+}  // namespace
+
+JointTable read_joint_table(const std::string& path, const std::vector<std::string>& joints,
+                            const std::string& prefix, const std::string& key_column, bool key_required) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot read");
   std::string line;
-  if (!std::getline(in, line)) throw InputError(path + ": empty (expected a header naming q_<joint> columns)");
+  if (!std::getline(in, line))
+    throw InputError(path + ": empty (expected a header naming " + prefix + "<joint> columns)");
   std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) header.push_back(cell);
-  }
+  split_csv_line(line, header);
+  auto find = [&](const std::string& name) -> std::ptrdiff_t {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : it - header.begin();
+  };
   std::vector<std::size_t> column;
   for (const std::string& j : joints) {
-    const auto it = std::find(header.begin(), header.end(), "q_" + j);
-    if (it == header.end()) throw InputError(path + ":1: no column q_" + j);
-    column.push_back(static_cast<std::size_t>(it - header.begin()));
+    const std::ptrdiff_t c = find(prefix + j);
+    if (c < 0) throw InputError(path + ":1: no column " + prefix + j);
+    column.push_back(static_cast<std::size_t>(c));
   }
-  std::vector<std::vector<double>> rows;
+  JointTable table;
+  std::ptrdiff_t key = -1;
+  if (!key_column.empty()) {
+    key = find(key_column);
+    if (key < 0 && key_required) throw InputError(path + ":1: no column " + key_column);
+    if (key >= 0) table.key_name = key_column;
+  }
+  std::vector<std::string> cells;
   for (std::size_t number = 2; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (line.empty() || line == "\r") continue;
+    split_csv_line(line, cells);
     std::vector<double> q;
+    q.reserve(column.size());
     for (std::size_t k = 0; k < column.size(); ++k) {
       const std::size_t c = column[k];
       char* end = nullptr;
       const double v = c < cells.size() ? std::strtod(cells[c].c_str(), &end) : 0.0;
-      if (c >= cells.size() || end == cells[c].c_str() || !std::isfinite(v))
-        throw InputError(path + ":" + std::to_string(number) + ": column q_" + joints[k] + " is not a number");
+      if (c >= cells.size() || end == cells[c].c_str() || *end != '\0' || !std::isfinite(v))
+        throw InputError(path + ":" + std::to_string(number) + ": column " + prefix + joints[k] +
+                         " is not a number");
       q.push_back(v);
     }
-    rows.push_back(q);
+    if (key >= 0) {
+      if (static_cast<std::size_t>(key) >= cells.size())
+        throw InputError(path + ":" + std::to_string(number) + ": no cell in column " + key_column);
+      table.keys.push_back(cells[static_cast<std::size_t>(key)]);
+    }
+    table.q.push_back(std::move(q));
   }
-  if (rows.empty()) throw InputError(path + ": no rows");
-  return rows;
+  if (table.q.empty()) throw InputError(path + ": no rows");
+  return table;
+}
+
+std::vector<std::vector<double>> read_trajectory_csv(const std::string& path, const std::vector<std::string>& joints) {
+  return read_joint_table(path, joints).q;
 }
 
 }  // namespace hycol

@@ -160,6 +160,44 @@ TEST(CliErrors, UnknownFrame) {
   expect_input_error(run_cli({"fk", urdf, "--q", "0,0,0", "--frame", "ghost"}), {"--frame", "'ghost'", urdf});
 }
 
+// fk --trajectory: every bad CSV names the file, its line and the column.
+TEST(CliErrors, FkTrajectory) {
+  const std::string urdf = file("robot.urdf", good_urdf());
+  const std::string dir = temp_dir("trajectory");
+  auto csv = [&](const std::string& name, const std::string& content) {
+    write_file(dir + "/" + name, content);
+    return dir + "/" + name;
+  };
+  const std::string good = csv("good.csv", "t_us,q_j1,q_j2,q_j4\n0,0,0,0\n");
+  const std::string missing = csv("missing.csv", "t_us,q_j1,q_j2\n0,0,0\n");
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", missing}), {missing + ":1: no column q_j4"});
+  const std::string bad = csv("bad.csv", "t_us,q_j1,q_j2,q_j4\n0,0,0,0\n\n1000,0,x,0\n");
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", bad}), {bad + ":4: column q_j2 is not a number"});
+  const std::string nan = csv("nan.csv", "t_us,q_j1,q_j2,q_j4\n0,0,0,nan\n");
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", nan}), {nan + ":2: column q_j4 is not a number"});
+  const std::string trailing = csv("trailing.csv", "t_us,q_j1,q_j2,q_j4\n0,0,0.5rad,0\n");
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", trailing}), {trailing + ":2: column q_j2"});
+  const std::string short_row = csv("short.csv", "t_us,q_j1,q_j2,q_j4\n0,0,0\n");
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", short_row}), {short_row + ":2: column q_j4"});
+  const std::string header = csv("header.csv", "t_us,q_j1,q_j2,q_j4\n");
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", header}), {header, "no rows"});
+  const std::string empty = csv("empty.csv", "");
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", empty}), {empty, "empty"});
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", dir + "/none.csv"}), {dir + "/none.csv", "cannot read"});
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", good, "--columns", "q_ref_"}), {good + ":1: no column q_ref_j1"});
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", good, "--columns", ""}), {"--columns"});
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", good, "--time", "time_s"}), {good + ":1: no column time_s"});
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", good, "--frame", "ghost"}), {"--frame", "'ghost'"});
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", good, "--q", "0,0,0"}), {"--q", "--trajectory"});
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", good, "--jacobian"}), {"--jacobian"});
+  expect_input_error(run_cli({"fk", urdf, "--trajectory", good, "--json"}), {"--json"});
+  expect_input_error(run_cli({"fk", urdf, "--q", "0,0,0", "--columns", "q_"}), {"--columns needs --trajectory"});
+  expect_input_error(run_cli({"fk", urdf, "--q", "0,0,0", "-o", dir + "/out.csv"}), {"--output needs --trajectory"});
+  const CliResult ok = run_cli({"fk", urdf, "--trajectory", good, "--frame", "d"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(ok.out, "t_us,d_x,d_y,d_z\n0,0.000000,0.000000,0.000000\n");
+}
+
 TEST(CliErrors, BadUsage) {
   const std::string urdf = file("robot.urdf", good_urdf());
   expect_input_error(run_cli({"inspect", urdf, "--bogus"}), {"--bogus", "--help"});

@@ -185,6 +185,83 @@ TEST(CliFk, FrameSelectionAndTextOutput) {
   EXPECT_NE(text.out.find("J wz"), std::string::npos);
 }
 
+// fk --trajectory on a CSV laid out as hycol-pilot writes it (t_us, state,
+// q_ref_<joint> and q_<joint> interleaved): each row's frame origins against
+// the independent reading, from the columns --columns names, t_us copied as
+// written; the default prefix reads the other columns.
+TEST(CliFk, TrajectoryRowsAgreeWithIndependentUrdfReading) {
+  const IndependentFk ref(hycol::test::source_path("host/robots/hookquad/hookquad.urdf"));
+  const auto at_zero = hycol::test::run_cli(
+      {"fk", hycol::test::bundled_config(), "--q", "0,0,0,0,0,0,0,0,0,0,0,0", "--frame", "base_link", "--json"});
+  ASSERT_EQ(at_zero.exit_code, 0) << at_zero.err;
+  const auto names = nlohmann::json::parse(at_zero.out).at("joints").get<std::vector<std::string>>();
+  ASSERT_EQ(names.size(), 12u);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  constexpr int kRows = 25;
+  std::vector<std::vector<double>> ref_q(kRows, std::vector<double>(12)), act_q = ref_q;
+  std::string text = "t_us,state";
+  for (const std::string& n : names) text += ",q_ref_" + n + ",q_" + n;
+  text += "\n";
+  char cell[64];
+  for (int r = 0; r < kRows; ++r) {
+    text += std::to_string(1000 * r) + "00,2";  // t_us 0, 100000, ...: copied, not parsed
+    for (int j = 0; j < 12; ++j) {
+      ref_q[r][j] = u(rng);
+      act_q[r][j] = u(rng);
+      std::snprintf(cell, sizeof cell, ",%.17g,%.17g", ref_q[r][j], act_q[r][j]);
+      text += cell;
+    }
+    text += "\n";
+  }
+  const std::string dir = hycol::test::temp_dir("fk_trajectory");
+  hycol::test::write_file(dir + "/pilot.csv", text);
+  const std::vector<std::string> frames = {"FL_FOOT", "HL_LOWER_LEG"};
+  for (const std::string prefix : {"q_ref_", "q_"}) {
+    SCOPED_TRACE(prefix);
+    const std::string out = dir + "/" + prefix + "paths.csv";
+    const auto r = hycol::test::run_cli({"fk", hycol::test::bundled_config(), "--trajectory", dir + "/pilot.csv",
+                                         "--columns", prefix, "--frame", frames[0], "--frame", frames[1], "-o", out});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out, "");
+    std::stringstream lines(hycol::test::read_file(out));
+    std::string line;
+    ASSERT_TRUE(std::getline(lines, line));
+    EXPECT_EQ(line, "t_us,FL_FOOT_x,FL_FOOT_y,FL_FOOT_z,HL_LOWER_LEG_x,HL_LOWER_LEG_y,HL_LOWER_LEG_z");
+    int row = 0;
+    for (; std::getline(lines, line); ++row) {
+      ASSERT_LT(row, kRows);
+      std::stringstream cells(line);
+      std::string t;
+      std::getline(cells, t, ',');
+      EXPECT_EQ(t, std::to_string(1000 * row) + "00");
+      std::map<std::string, double> q;
+      for (int j = 0; j < 12; ++j) q[names[j]] = prefix == "q_ref_" ? ref_q[row][j] : act_q[row][j];
+      for (const std::string& f : frames) {
+        const Pose x = ref.placement(f, q);
+        for (int i = 0; i < 3; ++i) {
+          std::string v;
+          ASSERT_TRUE(std::getline(cells, v, ',')) << line;
+          EXPECT_NEAR(std::stod(v), x.p[i], 6e-7) << f << " row " << row << " axis " << i;
+        }
+      }
+      EXPECT_FALSE(std::getline(cells, t, ',')) << "more columns than asked: " << line;
+    }
+    EXPECT_EQ(row, kRows);
+  }
+  // No t_us column: the row number instead; every link without --frame.
+  hycol::test::write_file(dir + "/no_time.csv", "q_" + names[0] + "," + [&] {
+    std::string h;
+    for (std::size_t j = 1; j < names.size(); ++j) h += (j > 1 ? ",q_" : "q_") + names[j];
+    return h;
+  }() + "\n0,0,0,0,0,0,0,0,0,0,0,0\n0,0,0,0,0,0,0,0,0,0,0,0\n");
+  const auto all = hycol::test::run_cli({"fk", hycol::test::bundled_config(), "--trajectory", dir + "/no_time.csv"});
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  EXPECT_EQ(all.out.rfind("row,base_link_x,base_link_y,base_link_z,", 0), 0u) << all.out.substr(0, 200);
+  EXPECT_NE(all.out.find("\n2,"), std::string::npos);
+  EXPECT_NE(all.out.find("HR_FOOT_z\n"), std::string::npos);
+}
+
 TEST(CliInspect, Solo12ListsTheTwelveActuatedJointsInOrder) {
   HYCOL_REQUIRE_SHARED();
   const auto r = hycol::test::run_cli({"inspect", hycol::test::solo12_config(), "--json"});

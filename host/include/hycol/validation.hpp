@@ -84,6 +84,24 @@ struct TrajectoryResult {
 TrajectoryResult check_trajectory(const Robot& robot, const SafetyModelDescription& d,
                                   const std::vector<std::vector<double>>& rows);
 
+// CSVs of joint positions, one configuration per row: hycol-motorsim's
+// joints.csv (q_<joint>), hycol-pilot's pilot.csv (q_ref_<joint> and q_<joint>).
+struct JointTable {
+  std::string key_name;                // the key column's header ("" when there is none)
+  std::vector<std::string> keys;       // per row, that column's cell as written (a time, say)
+  std::vector<std::vector<double>> q;  // per row, the joint positions in the order asked for
+};
+
+// Reads the columns <prefix><joint> of every joint in `joints` (the model's
+// actuated order) from a CSV whose first line is its header; blank lines are
+// skipped. With a non-empty `key_column`, that column's cells are kept as
+// they are written: required when `key_required`, otherwise used only when
+// the header has it. Throws InputError naming the file, its line and the
+// column: a missing column, a cell that is not a finite number, no rows.
+JointTable read_joint_table(const std::string& path, const std::vector<std::string>& joints,
+                            const std::string& prefix = "q_", const std::string& key_column = "",
+                            bool key_required = false);
+
 // The joint positions of a CSV with a header naming them q_<joint> (as
 // hycol-motorsim --csv writes): one row per line, the model's joint order.
 // Throws InputError naming the file, line and column.
