@@ -1,4 +1,12 @@
 # Host toolchain: the robot-model library and the hycol CLI.
+
+# The bits of a CAN frame on the wire: `hycol busplan` (through hycol_host)
+# and hycol-motorsim's simulated buses (boards/linux-vcan) count them alike.
+add_library(hycol_can_bits STATIC src/can_bits.cpp)
+target_include_directories(hycol_can_bits PUBLIC include)
+target_link_libraries(hycol_can_bits PUBLIC hycol_fw_can hycol_sanitizers PRIVATE hycol_warnings)
+target_compile_features(hycol_can_bits PUBLIC cxx_std_17)
+
 add_library(hycol_host
   src/det_math.cpp
   src/geometry.cpp
@@ -47,7 +55,7 @@ target_link_libraries(hycol_host
   # model library): the capacities and formats of `hycol generate`, the MIT
   # ranges and moteus command layout of `hycol busplan`, and the gateway
   # configuration's own check and CRC-32.
-  PUBLIC Eigen3::Eigen fcl Threads::Threads nlohmann_json::nlohmann_json hycol_sanitizers hycol_fw_loop
+  PUBLIC Eigen3::Eigen fcl Threads::Threads nlohmann_json::nlohmann_json hycol_sanitizers hycol_fw_loop hycol_can_bits
   PRIVATE hycol_warnings NLopt::nlopt Qhull::qhull_r assimp::assimp yaml-cpp PkgConfig::URDFDOM PkgConfig::TINYXML
     nanoflann::nanoflann PkgConfig::FFTW3 hycol_libsvm PNG::PNG ZLIB::ZLIB)
 target_compile_definitions(hycol_host PUBLIC HYCOL_VERSION="${PROJECT_VERSION}")

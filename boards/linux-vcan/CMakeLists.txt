@@ -36,10 +36,12 @@ set_target_properties(hycol-softboard PROPERTIES C_STANDARD 11 C_STANDARD_REQUIR
 target_compile_options(hycol-softboard PRIVATE -Wall -Wextra -Wconversion -Werror)
 
 # hycol-motorsim's drivers (#8): MIT and moteus drives around the codecs,
-# physics-free (motorsim/driver.hpp); host-tested in test_motorsim.
-add_library(hycol_motorsim_drivers STATIC motorsim/driver.cpp)
+# and the buses between them and the gateway, in simulated time with each
+# frame's bit time; physics-free (motorsim/driver.hpp, motorsim/wire.hpp);
+# host-tested in test_motorsim.
+add_library(hycol_motorsim_drivers STATIC motorsim/driver.cpp motorsim/wire.cpp)
 target_include_directories(hycol_motorsim_drivers PUBLIC motorsim)
-target_link_libraries(hycol_motorsim_drivers PUBLIC hycol_fw_loop PRIVATE hycol_warnings)
+target_link_libraries(hycol_motorsim_drivers PUBLIC hycol_fw_loop hycol_can_bits PRIVATE hycol_warnings)
 target_compile_features(hycol_motorsim_drivers PUBLIC cxx_std_17)
 
 # hycol-motorsim: the drives on SocketCAN and the robot's dynamics on MuJoCo
@@ -47,7 +49,7 @@ target_compile_features(hycol_motorsim_drivers PUBLIC cxx_std_17)
 find_package(mujoco REQUIRED)
 add_executable(hycol-motorsim motorsim/main.cpp)
 target_link_libraries(hycol-motorsim PRIVATE hycol_motorsim_drivers hycol_board_socketcan hycol_softboard_models
-  mujoco::mujoco hycol_warnings)
+  mujoco::mujoco nlohmann_json::nlohmann_json hycol_warnings)
 
 # hycol-pilot: the high-level controller on the host link, following a
 # scenario's waypoints on the simulated clock.

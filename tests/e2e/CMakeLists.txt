@@ -51,7 +51,7 @@ if(TARGET hycol-motorsim AND TARGET hycol_gateway_hookquad)
   add_test(NAME e2e.motorsim.drives.hookquad
     COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --
       "${CMAKE_CURRENT_SOURCE_DIR}/motorsim_drives.sh" $<TARGET_FILE:hycol-softboard> $<TARGET_FILE:hycol-motorsim>
-      hookquad "${PROJECT_SOURCE_DIR}/host/robots/hookquad/hookquad.urdf" "${CMAKE_CURRENT_BINARY_DIR}/motorsim-drives-hookquad")
+      $<TARGET_FILE:hycol> "${PROJECT_SOURCE_DIR}/host/robots/hookquad/robot.yaml" hookquad "${PROJECT_SOURCE_DIR}/host/robots/hookquad/hookquad.urdf" "${CMAKE_CURRENT_BINARY_DIR}/motorsim-drives-hookquad")
   set_tests_properties(e2e.motorsim.drives.hookquad PROPERTIES LABELS e2e TIMEOUT 300)
 endif()
 

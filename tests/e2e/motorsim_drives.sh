@@ -6,17 +6,23 @@
 # (WAIT_DRIVERS), commanding every motor as in SAFE (damping with the safety
 # torque) once its drive has answered.
 #
-#   motorsim_drives.sh SOFTBOARD MOTORSIM MODEL URDF OUT_DIR
+# The motor buses are simulated wires (hycol-motorsim's wire.hpp): one frame
+# at a time for its bit time, lowest identifier first.
+#
+#   motorsim_drives.sh SOFTBOARD MOTORSIM HYCOL ROBOT_YAML MODEL URDF OUT_DIR
 #
 # Asserts: no fault latched; every drive active (MIT: motor mode entered)
-# and commanded at >= 90 % of the bus plan's rate; every command answered;
-# the traffic logged by candump -L in OUT_DIR/traffic.log.
+# and commanded at >= 90 % of the bus plan's rate (`hycol busplan`); each
+# motor bus's load within the plan's load budget; every command answered
+# (its reply delivered, or on the wire when the run ends); the traffic logged
+# by candump -L in OUT_DIR/traffic.log.
 set -euo pipefail
-softboard=$1 motorsim=$2 model=$3 urdf=$4 out=$5
+softboard=$1 motorsim=$2 hycol=$3 robot=$4 model=$5 urdf=$6 out=$7
 ticks=3000
 mkdir -p "$out"
-rm -f "$out"/{traffic.log,clock,ack,softboard.txt,softboard.err,motorsim.txt,motorsim.err,joints.csv}
+rm -f "$out"/{traffic.log,clock,ack,softboard.txt,softboard.err,motorsim.txt,motorsim.err,joints.csv,plan.json}
 source "$(dirname "${BASH_SOURCE[0]}")/world.sh"
+"$hycol" busplan "$robot" --json > "$out/plan.json" || fail "hycol busplan $robot failed"
 
 start_candump "$out"
 
@@ -25,7 +31,7 @@ mkfifo "$out/clock" "$out/ack"
   3< "$out/clock" 4> "$out/ack" > "$out/softboard.txt" 2> "$out/softboard.err" &
 board=$!
 "$motorsim" --model "$model" --urdf "$urdf" --bus can0=vcan0 --bus can1=vcan1 --clock-out 5 --ack-in 6 \
-  --ticks $ticks --csv "$out/joints.csv" 5> "$out/clock" 6< "$out/ack" > "$out/motorsim.txt" 2> "$out/motorsim.err" &
+  --ticks $ticks --csv "$out/joints.csv" --plan "$out/plan.json" 5> "$out/clock" 6< "$out/ack" > "$out/motorsim.txt" 2> "$out/motorsim.err" &
 sim=$!
 wait "$sim" || fail "hycol-motorsim exited with $? ($(cat "$out/motorsim.err"))"
 wait "$board" || fail "hycol-softboard exited with $? ($(cat "$out/softboard.err"))"
@@ -34,22 +40,26 @@ cat "$out/softboard.txt" "$out/motorsim.txt"
 
 grep -q "^softboard $model: $ticks ticks, state WAIT_DRIVERS, faults latched 0x000" "$out/softboard.txt" ||
   fail "the soft-board did not run $ticks ticks in WAIT_DRIVERS without a fault"
-served=$(sed -n 's/.* \([0-9]*\) commands served, \([0-9]*\) replies/\1 \2/p' "$out/motorsim.txt")
-read -r commands replies <<< "$served"
-[[ $commands -gt 0 && $replies -eq $commands ]] || fail "$commands commands, $replies replies: every command answers"
-# The bus plan's rate per motor (hycol busplan): the slowest motor must reach 90 % of it over the run.
-case "$model" in
-  hookquad) plan_hz=533 ;;
-  solo12) plan_hz=594 ;;
-  *) fail "no bus plan for $model" ;;
-esac
-need=$(( plan_hz * ticks / 10000 * 9 / 10 ))
-grep '^motor ' "$out/motorsim.txt" > "$out/motors.txt"  # (no /dev/fd for <(...) inside user-mode Linux)
+served=$(sed -n 's/.* \([0-9]*\) commands served, \([0-9]*\) replies, \([0-9]*\) on the wire at the end/\1 \2 \3/p' \
+  "$out/motorsim.txt")
+read -r commands replies in_flight <<< "$served"
+[[ $commands -gt 0 && $(( replies + in_flight )) -eq $commands ]] ||
+  fail "$commands commands, $replies replies + $in_flight on the wire: every command answers"
+# Each motor bus within the plan's load budget.
+grep '^bus ' "$out/motorsim.txt" > "$out/buses.txt"  # (no /dev/fd for <(...) inside user-mode Linux)
+[[ $(wc -l < "$out/buses.txt") -gt 0 ]] || fail "no bus in the simulator's report"
+while read -r line; do
+  awk '{ for (i = 1; i <= NF; ++i) { if ($i == "load") load = $(i + 1); if ($i == "budget") budget = $(i + 1) } }
+       END { sub("%.*", "", load); sub("%.*", "", budget); exit !(budget != "" && load + 0 <= budget + 0) }' <<< "$line" ||
+    fail "a bus beyond the plan's load budget (or no plan): $line"
+done < "$out/buses.txt"
+# Every motor at >= 90 % of the plan's rate, in motor mode.
+grep '^motor ' "$out/motorsim.txt" > "$out/motors.txt"
 [[ $(wc -l < "$out/motors.txt") -gt 0 ]] || fail "no motor in the simulator's report"
 while read -r line; do
   mode=$(sed -n 's/^motor [0-9]* ([^)]*): \([a-z-]*\), .*/\1/p' <<< "$line")
-  n=$(sed -n 's/.*: [a-z-]*, \([0-9]*\) commands.*/\1/p' <<< "$line")
+  share=$(sed -n 's/.*(plan [0-9.]* Hz, \([0-9.]*\)%).*/\1/p' <<< "$line")
   [[ "$mode" == active ]] || fail "not active: $line"
-  [[ $n -ge $need ]] || fail "$n commands, fewer than 90 % of the plan's $(( plan_hz * ticks / 10000 )): $line"
+  [[ -n "$share" ]] && awk -v s="$share" 'BEGIN { exit !(s >= 90) }' || fail "below 90 % of the plan's rate: $line"
 done < "$out/motors.txt"
-echo "PASS: $commands commands answered; every drive active at >= $need commands in $ticks ticks"
+echo "PASS: $commands commands answered; every drive active at >= 90 % of the plan's rate; every bus within its budget"

@@ -77,6 +77,8 @@ endif()
 if(TARGET hycol_motorsim_drivers)
   hycol_add_test(test_motorsim loop test_motorsim.cpp)
   target_link_libraries(test_motorsim PRIVATE hycol_motorsim_drivers hycol_gateway_hookquad hycol_gateway_solo12)
+  hycol_add_test(test_simulated_bus loop test_simulated_bus.cpp)
+  target_link_libraries(test_simulated_bus PRIVATE hycol_motorsim_drivers)
 endif()
 # `hycol validate` (#9): the in-memory firmware model against the compiled one,
 # and the validation's counts.

@@ -43,10 +43,12 @@ double SimulatedDriver::saturate(double tau) const {
 }
 
 double SimulatedDriver::joint_torque(std::uint64_t now_us, double q, double v) {
+  // The torque of a physics step may be asked at its start, before a command
+  // that arrives within it (the wire delivers between ticks): not stale.
+  const std::uint64_t since = now_us > last_command_us_ ? now_us - last_command_us_ : 0;
   if (mode_ == Mode::Active) {
-    if (motor_.protocol == HYCOL_GW_MIT && now_us - last_command_us_ > mit_timeout_us_) mode_ = Mode::Off;
-    if (motor_.protocol == HYCOL_GW_MOTEUS && watchdog_us_ != 0 && now_us - last_command_us_ > watchdog_us_)
-      mode_ = Mode::TimedOut;
+    if (motor_.protocol == HYCOL_GW_MIT && since > mit_timeout_us_) mode_ = Mode::Off;
+    if (motor_.protocol == HYCOL_GW_MOTEUS && watchdog_us_ != 0 && since > watchdog_us_) mode_ = Mode::TimedOut;
   }
   return motor_.direction * saturate(motor_torque(q, v)) * motor_.gear_ratio;
 }

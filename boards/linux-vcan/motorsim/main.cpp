@@ -7,12 +7,20 @@
 // soft-board sent, then steps the physics. Several --clock-out/--ack-in
 // pairs are released in the order given (the pilot, then the soft-board).
 //
+// Between the soft-board and the drives is the wire (wire.hpp): each motor
+// bus carries one frame at a time for its bit time, lowest identifier
+// first, so a command reaches its drive, and the reply the soft-board, at
+// the end of their bit times; what the bus cannot carry within a tick waits.
+//
 //   hycol-motorsim --model NAME --urdf FILE --bus BUS=IFACE... (--clock-out FD --ack-in FD)...
 //                  [--ticks N] [--csv FILE] [--mute JOINT@T_US] [--package-path NAME=DIR]
-//                  [--contacts on|off]
+//                  [--contacts on|off] [--reply-latency-us US] [--plan FILE]
 //
 // --mute: from T on, that joint's drive still acts on the commands it gets
 // but its replies are lost (the gateway's reply timeout is what is tested).
+// --reply-latency-us: a drive's reply is ready that long after its command
+// has arrived (default 0). --plan: `hycol busplan --json` of the robot: the
+// report at exit sets each bus's load and each motor's rate beside the plan's.
 //
 // Exit 0 after N ticks, 2 for bad arguments or input (one line naming it),
 // 1 when the soft-board stops acknowledging.
@@ -33,7 +41,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "driver.hpp"
+#include "wire.hpp"
 
 extern "C" {
 #include "linux_vcan/socketcan.h"
@@ -42,7 +53,10 @@ extern "C" {
 
 namespace {
 
+using hycol::motorsim::Side;
+using hycol::motorsim::SimulatedBus;
 using hycol::motorsim::SimulatedDriver;
+using hycol::motorsim::WireDelivery;
 
 int fail(const std::string& why) {
   std::fprintf(stderr, "hycol-motorsim: %s\n", why.c_str());
@@ -123,6 +137,29 @@ std::string mujoco_urdf(const std::string& urdf, const std::map<std::string, std
   return path;
 }
 
+// What `hycol busplan --json` plans: each bus's load and load budget, each
+// motor's rate (by bus name and id). Throws std::runtime_error naming the file.
+struct BusPlan {
+  std::map<std::string, std::pair<double, double>> bus_load;  // name -> (load, budget)
+  std::map<std::pair<std::string, unsigned>, double> motor_rate_hz;
+};
+
+BusPlan read_plan(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  BusPlan plan;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    for (const auto& b : j.at("buses"))
+      plan.bus_load[b.at("name").get<std::string>()] = {b.at("load").get<double>(), b.at("load_budget").get<double>()};
+    for (const auto& m : j.at("motors"))
+      plan.motor_rate_hz[{m.at("bus").get<std::string>(), m.at("id").get<unsigned>()}] = m.at("rate_hz").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not a bus plan (hycol busplan --json): " + e.what());
+  }
+  return plan;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -133,6 +170,8 @@ int main(int argc, char** argv) {
   long mute_joint = -1;
   std::map<std::string, std::string> packages;
   bool contacts = true;
+  double reply_latency_us = 0;
+  std::string plan_path;
   unsigned long long mute_at_us = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -153,6 +192,13 @@ int main(int argc, char** argv) {
     } else if (a == "--contacts") {
       if (std::string(v) != "on" && std::string(v) != "off") return fail("--contacts: on or off");
       contacts = std::string(v) == "on";
+    } else if (a == "--reply-latency-us") {
+      char* end = nullptr;
+      reply_latency_us = std::strtod(v, &end);
+      if (end == v || *end != '\0' || !(reply_latency_us >= 0 && reply_latency_us <= 1e6))
+        return fail("--reply-latency-us: a number of µs in [0, 1e6], got '" + std::string(v) + "'");
+    } else if (a == "--plan") {
+      plan_path = v;
     } else if (a == "--mute") {  // JOINT@T_US: that joint's drive stops answering at T
       const std::string m = v;
       const std::size_t at = m.find('@');
@@ -169,6 +215,14 @@ int main(int argc, char** argv) {
     return fail("--urdf, --clock-out and --ack-in (in pairs) and a positive --ticks are required");
   const hycol_gw_config& config = *sm->config;
   const hycol_model_f32& fw = *sm->model;
+  BusPlan plan;
+  if (!plan_path.empty()) {
+    try {
+      plan = read_plan(plan_path);
+    } catch (const std::exception& e) {
+      return fail(std::string("--plan: ") + e.what());
+    }
+  }
 
   // MuJoCo reads the URDF; the root stays fixed (no free joint), as in the
   // paper's experiments.
@@ -198,6 +252,9 @@ int main(int argc, char** argv) {
   }
 
   std::vector<socketcan_bus> buses(config.bus_count);
+  std::vector<SimulatedBus> wires;
+  for (std::uint32_t b = 0; b < config.bus_count; ++b)
+    wires.emplace_back(config.buses[b].bitrate, config.buses[b].data_bitrate);
   for (std::uint32_t b = 0; b < config.bus_count; ++b) {
     buses[b].fd = -1;
     if (b == config.host_bus) continue;
@@ -243,20 +300,31 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
-    // 2. The drives answer what it sent.
+    // 2. On the wire until the next tick: what the soft-board sent this tick
+    // is queued at `now`; each command reaches its drive at the end of its
+    // bit time, and the drive's reply, queued then, reaches the soft-board at
+    // the end of its own (written to vcan for the soft-board's next tick).
+    const double until = static_cast<double>(now + config.tick_us);
     for (std::uint32_t b = 0; b < config.bus_count; ++b) {
       if (b == config.host_bus) continue;
       hycol_can_frame f;
-      for (int k = 0; k < 64 && socketcan_receive(&buses[b], &f) == 1; ++k) {
+      while (socketcan_receive(&buses[b], &f) == 1) wires[b].queue(f, Side::Gateway, static_cast<double>(now));
+      WireDelivery w;
+      while (wires[b].next(until, &w)) {
+        if (w.sender == Side::Peer) {
+          if (socketcan_send(&buses[b], &w.frame) == 0) ++replies;
+          continue;
+        }
+        const auto at = static_cast<std::uint64_t>(w.end_us);
         for (SimulatedDriver& drv : drivers) {
           if (drv.motor().bus != b) continue;
           const int j = drv.motor().joint;
           hycol_can_frame reply;
           bool has = false;
-          if (drv.receive(f, now, d->qpos[qpos[j]], d->qvel[dof[j]], &reply, &has)) {
+          if (drv.receive(w.frame, at, d->qpos[qpos[j]], d->qvel[dof[j]], &reply, &has)) {
             ++commands;
-            const bool muted = j == mute_joint && now >= mute_at_us;  // a drive that fell off the bus
-            if (has && !muted && socketcan_send(&buses[b], &reply) == 0) ++replies;
+            const bool muted = j == mute_joint && at >= mute_at_us;  // a drive that fell off the bus
+            if (has && !muted) wires[b].queue(reply, Side::Peer, w.end_us + reply_latency_us);
           }
         }
       }
@@ -276,13 +344,37 @@ int main(int argc, char** argv) {
     }
   }
   for (FILE* f : clock_out) std::fclose(f);  // the clock ends: the others stop
-  std::printf("motorsim %s: %llu ticks, %" PRIu64 " commands served, %" PRIu64 " replies\n", sm->name, max_ticks,
-              commands, replies);
+  std::size_t in_flight = 0;  // replies still waiting for the bus, or on it, when the run ends
+  for (const SimulatedBus& w : wires) in_flight += w.pending(Side::Peer);
+  std::printf("motorsim %s: %llu ticks, %" PRIu64 " commands served, %" PRIu64 " replies, %zu on the wire at the end\n",
+              sm->name, max_ticks, commands, replies, in_flight);
+  // Loads and rates over the run, worst-case stuffing (as the plan counts).
+  const double run_s = static_cast<double>(max_ticks) * config.tick_us * 1e-6;
+  for (std::uint32_t b = 0; b < config.bus_count; ++b) {
+    if (b == config.host_bus) continue;
+    const SimulatedBus& w = wires[b];
+    const auto& g = w.stats(Side::Gateway);
+    const auto& p = w.stats(Side::Peer);
+    const double load = (g.busy_us + p.busy_us) * 1e-6 / run_s;
+    std::printf("bus %s: load %.1f%% (gateway %.1f%%, drives %.1f%%), %" PRIu64 " + %" PRIu64
+                " frames, longest wait %.0f us, deepest queue %zu",
+                config.buses[b].name, 100 * load, 100 * g.busy_us * 1e-6 / run_s, 100 * p.busy_us * 1e-6 / run_s,
+                g.frames, p.frames, w.longest_wait_us(), w.deepest_queue());
+    const auto planned = plan.bus_load.find(config.buses[b].name);
+    if (planned != plan.bus_load.end())
+      std::printf("; plan %.1f%%, budget %.1f%%", 100 * planned->second.first, 100 * planned->second.second);
+    std::printf("\n");
+  }
   for (std::uint32_t k = 0; k < drivers.size(); ++k) {
     const int j = drivers[k].motor().joint;
-    std::printf("motor %u (%s, bus %s id %u): %s, %u commands, q %.4f rad, v %.4f rad/s\n", k, fw.joint_names[j],
-                config.buses[drivers[k].motor().bus].name, drivers[k].motor().id, mode_name(drivers[k].mode()),
-                drivers[k].commands(), d->qpos[qpos[j]], d->qvel[dof[j]]);
+    const char* bus = config.buses[drivers[k].motor().bus].name;
+    const double rate = drivers[k].commands() / run_s;
+    std::printf("motor %u (%s, bus %s id %u): %s, %u commands, %.1f Hz", k, fw.joint_names[j], bus,
+                drivers[k].motor().id, mode_name(drivers[k].mode()), drivers[k].commands(), rate);
+    const auto planned = plan.motor_rate_hz.find({bus, drivers[k].motor().id});
+    if (planned != plan.motor_rate_hz.end())
+      std::printf(" (plan %.1f Hz, %.1f%%)", planned->second, 100 * rate / planned->second);
+    std::printf(", q %.4f rad, v %.4f rad/s\n", d->qpos[qpos[j]], d->qvel[dof[j]]);
   }
   if (csv != nullptr) std::fclose(csv);
   mj_deleteData(d);
