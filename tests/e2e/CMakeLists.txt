@@ -105,3 +105,9 @@ hycol_e2e_scenario(crossing_feet solo12 "${PROJECT_SOURCE_DIR}/host/robots/solo1
   "${PROJECT_SOURCE_DIR}/host/robots/solo12/scenarios/crossing_feet.yaml" 900 FD
   ENV "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --contacts off")
 
+# Solo-12's upper leg swung into the body (host/robots/solo12/scenarios/
+# shoulder_into_body.yaml): the joint-space pair FL_UPPER_LEG|base_link.
+hycol_e2e_scenario(shoulder_into_body solo12 "${PROJECT_SOURCE_DIR}/host/robots/solo12/robot.yaml" "${solo12_urdf}"
+  "${PROJECT_SOURCE_DIR}/host/robots/solo12/scenarios/shoulder_into_body.yaml" 900 FD
+  ENV "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --contacts off")
+

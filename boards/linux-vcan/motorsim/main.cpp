@@ -11,10 +11,14 @@
 // bus carries one frame at a time for its bit time, lowest identifier
 // first, so a command reaches its drive, and the reply the soft-board, at
 // the end of their bit times; what the bus cannot carry within a tick waits.
+// With --bridge, the host bus is a wire too, between two vcan interfaces:
+// the controller's (the pilot's) and the gateway's; each frame sent on one
+// reaches the other at the end of its bit time.
 //
 //   hycol-motorsim --model NAME --urdf FILE --bus BUS=IFACE... (--clock-out FD --ack-in FD)...
 //                  [--ticks N] [--csv FILE] [--mute JOINT@T_US] [--package-path NAME=DIR]
 //                  [--contacts on|off] [--reply-latency-us US] [--plan FILE]
+//                  [--bridge host=CONTROLLER_IFACE,GATEWAY_IFACE]
 //
 // --mute: from T on, that joint's drive still acts on the commands it gets
 // but its replies are lost (the gateway's reply timeout is what is tested).
@@ -171,7 +175,7 @@ int main(int argc, char** argv) {
   std::map<std::string, std::string> packages;
   bool contacts = true;
   double reply_latency_us = 0;
-  std::string plan_path;
+  std::string plan_path, bridge_arg;
   unsigned long long mute_at_us = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -197,6 +201,8 @@ int main(int argc, char** argv) {
       reply_latency_us = std::strtod(v, &end);
       if (end == v || *end != '\0' || !(reply_latency_us >= 0 && reply_latency_us <= 1e6))
         return fail("--reply-latency-us: a number of µs in [0, 1e6], got '" + std::string(v) + "'");
+    } else if (a == "--bridge") {
+      bridge_arg = v;
     } else if (a == "--plan") {
       plan_path = v;
     } else if (a == "--mute") {  // JOINT@T_US: that joint's drive stops answering at T
@@ -265,6 +271,22 @@ int main(int argc, char** argv) {
     if (iface.empty()) return fail("--bus: the motor bus '" + name + "' has no interface (give --bus " + name + "=IFACE)");
     if (socketcan_open(&buses[b], iface.c_str()) != 0) return fail("--bus " + name + "=" + iface + ": cannot open it");
   }
+  socketcan_bus controller{};  // the host bus's controller side, with --bridge
+  controller.fd = -1;
+  const bool bridged = !bridge_arg.empty();
+  if (bridged) {
+    const std::string host = config.buses[config.host_bus].name;
+    const std::size_t eq = bridge_arg.find('='), comma = bridge_arg.find(',');
+    if (eq == std::string::npos || comma == std::string::npos || comma < eq || bridge_arg.substr(0, eq) != host)
+      return fail("--bridge: expected " + host + "=CONTROLLER_IFACE,GATEWAY_IFACE (the host bus), got '" + bridge_arg +
+                  "'");
+    const std::string controller_iface = bridge_arg.substr(eq + 1, comma - eq - 1);
+    const std::string gateway_iface = bridge_arg.substr(comma + 1);
+    if (socketcan_open(&controller, controller_iface.c_str()) != 0)
+      return fail("--bridge: cannot open the controller's interface '" + controller_iface + "'");
+    if (socketcan_open(&buses[config.host_bus], gateway_iface.c_str()) != 0)
+      return fail("--bridge: cannot open the gateway's interface '" + gateway_iface + "'");
+  }
   std::vector<SimulatedDriver> drivers;
   for (std::uint32_t k = 0; k < config.motor_count; ++k)
     drivers.emplace_back(config.motors[k], config.moteus_source, config.reply_timeout_us);
@@ -305,6 +327,15 @@ int main(int argc, char** argv) {
     // bit time, and the drive's reply, queued then, reaches the soft-board at
     // the end of its own (written to vcan for the soft-board's next tick).
     const double until = static_cast<double>(now + config.tick_us);
+    if (bridged) {
+      SimulatedBus& wire = wires[config.host_bus];
+      socketcan_bus& gateway = buses[config.host_bus];
+      hycol_can_frame f;
+      while (socketcan_receive(&controller, &f) == 1) wire.queue(f, Side::Peer, static_cast<double>(now));
+      while (socketcan_receive(&gateway, &f) == 1) wire.queue(f, Side::Gateway, static_cast<double>(now));
+      WireDelivery w;
+      while (wire.next(until, &w)) socketcan_send(w.sender == Side::Peer ? &gateway : &controller, &w.frame);
+    }
     for (std::uint32_t b = 0; b < config.bus_count; ++b) {
       if (b == config.host_bus) continue;
       hycol_can_frame f;
@@ -345,20 +376,22 @@ int main(int argc, char** argv) {
   }
   for (FILE* f : clock_out) std::fclose(f);  // the clock ends: the others stop
   std::size_t in_flight = 0;  // replies still waiting for the bus, or on it, when the run ends
-  for (const SimulatedBus& w : wires) in_flight += w.pending(Side::Peer);
+  for (std::uint32_t b = 0; b < config.bus_count; ++b)
+    if (b != config.host_bus) in_flight += wires[b].pending(Side::Peer);
   std::printf("motorsim %s: %llu ticks, %" PRIu64 " commands served, %" PRIu64 " replies, %zu on the wire at the end\n",
               sm->name, max_ticks, commands, replies, in_flight);
   // Loads and rates over the run, worst-case stuffing (as the plan counts).
   const double run_s = static_cast<double>(max_ticks) * config.tick_us * 1e-6;
   for (std::uint32_t b = 0; b < config.bus_count; ++b) {
-    if (b == config.host_bus) continue;
+    if (b == config.host_bus && !bridged) continue;
+    const char* peer = b == config.host_bus ? "controller" : "drives";
     const SimulatedBus& w = wires[b];
     const auto& g = w.stats(Side::Gateway);
     const auto& p = w.stats(Side::Peer);
     const double load = (g.busy_us + p.busy_us) * 1e-6 / run_s;
-    std::printf("bus %s: load %.1f%% (gateway %.1f%%, drives %.1f%%), %" PRIu64 " + %" PRIu64
+    std::printf("bus %s: load %.1f%% (gateway %.1f%%, %s %.1f%%), %" PRIu64 " + %" PRIu64
                 " frames, longest wait %.0f us, deepest queue %zu",
-                config.buses[b].name, 100 * load, 100 * g.busy_us * 1e-6 / run_s, 100 * p.busy_us * 1e-6 / run_s,
+                config.buses[b].name, 100 * load, 100 * g.busy_us * 1e-6 / run_s, peer, 100 * p.busy_us * 1e-6 / run_s,
                 g.frames, p.frames, w.longest_wait_us(), w.deepest_queue());
     const auto planned = plan.bus_load.find(config.buses[b].name);
     if (planned != plan.bus_load.end())
@@ -380,5 +413,6 @@ int main(int argc, char** argv) {
   mj_deleteData(d);
   mj_deleteModel(m);
   for (socketcan_bus& b : buses) socketcan_close(&b);
+  socketcan_close(&controller);
   return 0;
 }
