@@ -105,6 +105,20 @@ hycol_e2e_scenario(crossing_feet solo12 "${PROJECT_SOURCE_DIR}/host/robots/solo1
   "${PROJECT_SOURCE_DIR}/host/robots/solo12/scenarios/crossing_feet.yaml" 900 FD
   ENV "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --contacts off")
 
+# Losses on Solo-12 while its front feet move towards each other (the
+# crossing feet at 0.4 s): a drive (FR_HAA, joint 3, one of the two crossing)
+# and the controller. SAFE within the timeout, the others damping, no collision.
+if(TARGET hycol-pilot AND TARGET hycol_gateway_solo12)
+  add_test(NAME e2e.loss.solo12
+    COMMAND "${uml}" --vcan vcan0:fd --vcan vcan1:fd --vcan vcanh:fd --
+      env "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --contacts off"
+      "${CMAKE_CURRENT_SOURCE_DIR}/loss.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
+      "${PROJECT_SOURCE_DIR}/host/robots/solo12/robot.yaml" solo12 "${solo12_urdf}"
+      "${PROJECT_SOURCE_DIR}/host/robots/solo12/scenarios/crossing_feet.yaml" 3
+      "${CMAKE_CURRENT_BINARY_DIR}/loss-solo12")
+  set_tests_properties(e2e.loss.solo12 PROPERTIES LABELS e2e TIMEOUT 600)
+endif()
+
 # Solo-12's upper leg swung into the body (host/robots/solo12/scenarios/
 # shoulder_into_body.yaml): the joint-space pair FL_UPPER_LEG|base_link.
 hycol_e2e_scenario(shoulder_into_body solo12 "${PROJECT_SOURCE_DIR}/host/robots/solo12/robot.yaml" "${solo12_urdf}"

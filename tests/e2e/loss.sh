@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Losses in the soft-board world on real vcan (inside user-mode Linux): a
 # drive that stops answering, and a controller that falls silent, each at
-# t = 0.4 s of the stand scenario.
+# t = 0.4 s of a scenario (MOTORSIM_ARGS adds the simulator's arguments).
 #
 #   loss.sh BIN_DIR HYCOL ROBOT_YAML MODEL URDF SCENARIO JOINT OUT_DIR
 #
@@ -32,11 +32,12 @@ check() {  # DIR FAULT TIMEOUT_US
 }
 mkdir -p "$out/drive"
 start_candump "$out/drive"
-END="SAFE" MOTORSIM_ARGS="--mute $joint@$at" run_world "$bin" "$model" "$urdf" "$scenario" "$ticks" on "$out/drive"
+END="SAFE" MOTORSIM_ARGS="${MOTORSIM_ARGS:-} --mute $joint@$at" run_world "$bin" "$model" "$urdf" "$scenario" "$ticks" on "$out/drive"
 stop_candump
 reply_timeout=$(grep -o 'driver_reply_us: [0-9]*' "$(dirname "$robot")/can.yaml" | grep -o '[0-9]*$')
 n=$(check "$out/drive" reply_timeout "$reply_timeout")
-[[ $n -ge 11 ]] || fail "the other drives left motor mode ($n active)"
+motors=$(grep -c '^motor ' "$out/drive/motorsim.txt")
+[[ $n -ge $(( motors - 1 )) ]] || fail "the other drives left motor mode ($n of $motors active)"
 
 mkdir -p "$out/host"
 start_candump "$out/host"
@@ -44,5 +45,5 @@ END="SAFE" PILOT_ARGS="--stop-at $at" run_world "$bin" "$model" "$urdf" "$scenar
 stop_candump
 host_timeout_ms=$(grep -o 'host_stream_ms: [0-9.]*' "$(dirname "$robot")/can.yaml" | grep -o '[0-9.]*$')
 n=$(check "$out/host" host_timeout "$(awk -v m="$host_timeout_ms" 'BEGIN { printf "%d", m * 1000 }')")
-[[ $n -eq 12 ]] || fail "drives left motor mode after the host stream stopped ($n active)"
+[[ $n -eq $motors ]] || fail "drives left motor mode after the host stream stopped ($n of $motors active)"
 echo "PASS: a lost drive and a lost host stream each put the gateway in SAFE within its timeout, without a collision"

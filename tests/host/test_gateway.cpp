@@ -361,25 +361,40 @@ TEST(Gateway, HostTimeoutGoesSafeWithDampingAndSafetyTorque) {
   EXPECT_GT(damping, 0);
 }
 
-TEST(Gateway, LostDriverGetsItsStopTheOthersDamp) {
+TEST(Gateway, LostDriverIsDampedWithoutSafetyTorqueTheOthersWithIt) {
+  // A drive whose replies are lost may still hear its commands: damping on
+  // its own measurement (kp 0, kd_safe, no torque: the model's view of the
+  // joint is stale) slows it, where a stop would let it coast (Solo-12's
+  // loss run, e2e.loss.solo12, collided so).
   World w;
   arm(w);
   w.mute[3] = true;
   w.run(int(w.config.reply_timeout_us / kTick) + 3);
   EXPECT_EQ(w.gw.state, HYCOL_GW_SAFE);
   EXPECT_NE(w.gw.latched & HYCOL_GW_FAULT_REPLY_TIMEOUT, 0u);
-  bool stopped = false, damped = false;
-  for (int k = 0; k < 13; ++k) {  // a period: every motor commanded once
+  int lost = 0, others = 0;
+  for (int k = 0; k < 40; ++k) {  // two periods: every motor commanded twice
     w.tick();
-    for (const hycol_can_frame& f : w.last_sent[0]) {
-      const hycol_gw_motor* mo = w.motor_for(0, static_cast<uint8_t>(f.id));
-      ASSERT_NE(mo, nullptr);
-      if (mo->joint == 3) stopped |= is_special(f, HYCOL_MIT_EXIT_MOTOR_MODE);
-      else damped |= !is_special(f, HYCOL_MIT_EXIT_MOTOR_MODE);
-    }
+    for (uint8_t bus = 0; bus < 2; ++bus)
+      for (const hycol_can_frame& f : w.last_sent[bus]) {
+        const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
+        ASSERT_NE(mo, nullptr);
+        ASSERT_FALSE(is_special(f, HYCOL_MIT_EXIT_MOTOR_MODE)) << "joint " << mo->joint << ": damped, not stopped";
+        if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE)) continue;
+        const MitCommand c = decode_mit_command(mo->mit, f);
+        EXPECT_NEAR(c.kp, 0.0f, 1e-6f);
+        EXPECT_NEAR(c.kd, w.config.kd_safe, 5.0f / 4095.0f);
+        if (mo->joint == 3) {
+          EXPECT_NEAR(c.t, 0.0f, 36.0f / 4095.0f) << "no safety torque on the stale joint";
+          ++lost;
+        } else {
+          EXPECT_NEAR(c.t, mo->direction * w.gw.tau_safety[mo->joint], 36.0f / 4095.0f);
+          ++others;
+        }
+      }
   }
-  EXPECT_TRUE(stopped);
-  EXPECT_TRUE(damped);
+  EXPECT_GE(lost, 1);
+  EXPECT_GE(others, 11);
 }
 
 TEST(Gateway, RearmNeedsClearedFaultsAndAnArmRequest) {

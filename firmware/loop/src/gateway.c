@@ -358,8 +358,18 @@ static joint_command command_for(const hycol_gateway* gw, uint32_t m) {
   const hycol_gw_motor* mo = &c->motors[m];
   const uint32_t j = mo->joint;
   joint_command out = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, false, false};
-  if (gw->state == HYCOL_GW_BOOT || !gw->state_ok[j]) {
+  if (gw->state == HYCOL_GW_BOOT || !gw->joint[j].seen) {
     out.stop = true;
+    return out;
+  }
+  if (!gw->state_ok[j]) {
+    /* Its replies are lost, not necessarily its commands: damping on the
+     * drive's own measurement (MIT kp 0; moteus "hold the current position")
+     * needs no state from the gateway, and slows a joint that a stop would
+     * let coast. No safety torque: the model's view of the joint is stale. */
+    out.q = gw->joint[j].q;
+    out.hold = true;
+    out.kd = c->kd_safe;
     return out;
   }
   float tau = gw->tau_safety[j];
