@@ -5,7 +5,10 @@
 #   stop_candump
 #   run_world BIN MODEL URDF SCENARIO TICKS SAFETY OUT
 #       hycol-motorsim (the clock), hycol-pilot (SCENARIO), hycol-softboard
-#       (--safety SAFETY) for TICKS ticks; their outputs and CSVs in OUT.
+#       (--safety SAFETY) for TICKS ticks; their outputs and CSVs in OUT:
+#       joints.csv (hycol-motorsim), pilot.csv and telemetry.csv (hycol-pilot),
+#       softboard.csv (hycol-softboard: safety torques and the model's
+#       closest pairs per ms).
 #       MOTORSIM_ARGS / PILOT_ARGS add arguments; END (default "ARMED,
 #       faults latched 0x000") is the soft-board's expected final line.
 
@@ -41,7 +44,7 @@ run_world() {
     3< "$out/pilot.clock" 4> "$out/pilot.ack" > "$out/pilot.txt" 2> "$out/pilot.err" &
   local pilot=$!
   "$bin/hycol-softboard" --model "$model" --bus can0=vcan0 --bus can1=vcan1 --bus host=vcanh --clock 3 --ack 4 \
-    --safety "$safety" 3< "$out/board.clock" 4> "$out/board.ack" > "$out/softboard.txt" 2> "$out/softboard.err" &
+    --safety "$safety" --csv "$out/softboard.csv" 3< "$out/board.clock" 4> "$out/board.ack" > "$out/softboard.txt" 2> "$out/softboard.err" &
   local board=$!
   "$bin/hycol-motorsim" --model "$model" --urdf "$urdf" --bus can0=vcan0 --bus can1=vcan1 --ticks "$ticks" \
     --csv "$out/joints.csv" --clock-out 5 --ack-in 6 --clock-out 7 --ack-in 8 ${MOTORSIM_ARGS:-} \

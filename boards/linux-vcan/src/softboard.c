@@ -2,7 +2,7 @@
  * the simulated board of docs/softboard.md.
  *
  *   hycol-softboard --model NAME --bus BUS=IFACE... [--clock real|FD] [--ticks N]
- *                   [--ack FD] [--fifo PRIORITY] [--safety on|off] [--quiet]
+ *                   [--ack FD] [--fifo PRIORITY] [--safety on|off] [--csv FILE] [--quiet]
  *
  * --model   a generated robot with a gateway configuration (generated/NAME)
  * --bus     every bus of its configuration (can0, can1, host, ...) on a
@@ -17,10 +17,16 @@
  * --fifo    SCHED_FIFO at PRIORITY and mlockall (root)
  * --safety  off: relay without the safety torque, for the comparison runs
  *           (the collision the layer prevents; the default is on)
+ * --csv     a row per millisecond of the tick clock (the first tick at or
+ *           after each ms): t_us, the gateway's state, the safety torque
+ *           added to every joint's command (N·m, 0 with --safety off), the
+ *           model's active pairs and its closest capsule pair (m) and
+ *           joint-space pair (rad) with their names (empty while the model
+ *           has not run that tick)
  *
  * Exit: 0 after a clean run, 2 for bad arguments or an interface that cannot
  * be opened (one line naming it), 1 when the gateway refuses its
- * configuration. State changes and latched faults go to stderr as they
+ * configuration or the --csv file could not be written. State changes and latched faults go to stderr as they
  * happen; the counters to stdout at the end. */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -78,7 +84,7 @@ static int usage(const char* why) {
   fprintf(stderr, "hycol-softboard: %s\n", why);
   fprintf(stderr,
           "usage: hycol-softboard --model NAME --bus BUS=IFACE... [--clock real|FD] [--ticks N] [--ack FD] "
-          "[--fifo PRIORITY] [--safety on|off] [--quiet]\nmodels:");
+          "[--fifo PRIORITY] [--safety on|off] [--csv FILE] [--quiet]\nmodels:");
   for (size_t i = 0; i < softboard_model_count; ++i) fprintf(stderr, " %s", softboard_models[i].name);
   fprintf(stderr, "\n");
   return 2;
@@ -92,6 +98,38 @@ static bool parse_u64(const char* s, uint64_t* out) {
   if (errno != 0 || end == NULL || *end != '\0' || s[0] == '-') return false;
   *out = (uint64_t)v;
   return true;
+}
+
+/* --csv: the header, then a row per millisecond. The closest pair of each
+ * class is searched here, on the PC, over the model's data of the tick (the
+ * gateway's telemetry spreads that search over ticks). */
+static void csv_header(FILE* f, const hycol_model_f32* m) {
+  fprintf(f, "t_us,state");
+  for (uint32_t j = 0; j < m->joint_count; ++j) fprintf(f, ",tau_safety_%s", m->joint_names[j]);
+  fprintf(f, ",active_pairs,capsule_min_m,capsule_pair,joint_space_min_rad,joint_space_pair\n");
+}
+
+static void csv_closest(FILE* f, const hycol_gateway* gw, uint32_t first, uint32_t count) {
+  uint32_t at = first;
+  for (uint32_t k = first + 1u; k < first + count; ++k)
+    if (gw->data.distance[k] < gw->data.distance[at]) at = k;
+  if (gw->model_evaluated && count > 0u)
+    fprintf(f, ",%.6f,%s", (double)gw->data.distance[at], gw->model->pair_names[at]);
+  else
+    fprintf(f, ",,");
+}
+
+static void csv_row(FILE* f, const hycol_gateway* gw, uint64_t now_us) {
+  const hycol_model_f32* m = gw->model;
+  fprintf(f, "%" PRIu64 ",%s", now_us, state_name(gw->state));
+  for (uint32_t j = 0; j < m->joint_count; ++j) fprintf(f, ",%.6f", (double)gw->tau_safety[j]);
+  if (gw->model_evaluated)
+    fprintf(f, ",%u", (unsigned)gw->data.active_count);
+  else
+    fprintf(f, ",");
+  csv_closest(f, gw, 0u, m->capsule_pair_count);
+  csv_closest(f, gw, m->capsule_pair_count, m->joint_space_pair_count);
+  fprintf(f, "\n");
 }
 
 /* Lateness histogram of the real-time clock: 1 µs bins up to 100 ms. */
@@ -119,6 +157,7 @@ int main(int argc, char** argv) {
   const char* bus_arg[HYCOL_GW_MAX_BUSES * 2];
   size_t bus_args = 0;
   const char* clock_arg = "real";
+  const char* csv_path = NULL;
   uint64_t max_ticks = 0, ack_fd = 0, fifo = 0;
   bool ack = false, quiet = false, safety = true;
   for (int i = 1; i < argc; ++i) {
@@ -148,6 +187,10 @@ int main(int argc, char** argv) {
       if (strcmp(v, "on") != 0 && strcmp(v, "off") != 0) return usage("--safety: on or off");
       safety = strcmp(v, "on") == 0;
       ++i;
+    } else if (strcmp(a, "--csv") == 0 && v) {
+      if (*v == '\0') return usage("--csv: a file name");
+      csv_path = v;
+      ++i;
     } else if (strcmp(a, "--quiet") == 0) {
       quiet = true;
     } else {
@@ -168,6 +211,15 @@ int main(int argc, char** argv) {
   const bool real_time = strcmp(clock_arg, "real") == 0;
   if (!real_time && !parse_u64(clock_arg, &clock_fd)) return usage("--clock: 'real' or a file descriptor");
   if (ack && real_time) return usage("--ack needs a simulated clock (--clock FD)");
+  FILE* csv = NULL;
+  if (csv_path != NULL) {
+    csv = fopen(csv_path, "w");
+    if (csv == NULL) {
+      fprintf(stderr, "hycol-softboard: --csv %s: %s\n", csv_path, strerror(errno));
+      return 2;
+    }
+    csv_header(csv, model->model);
+  }
 
   static softboard sb;
   for (uint32_t b = 0; b < HYCOL_GW_MAX_BUSES; ++b) sb.bus[b].fd = -1;
@@ -225,6 +277,7 @@ int main(int argc, char** argv) {
   uint64_t next_ns = start_ns, ticks = 0, late_max_ns = 0, missed = 0;
   hycol_gw_state last_state = gw.state;
   uint32_t last_latched = 0;
+  uint64_t next_row_us = 0; /* --csv: the next row at the first tick at or after this time */
   char line[64];
   while (!stop_requested && (max_ticks == 0 || ticks < max_ticks)) {
     if (real_time) {
@@ -254,6 +307,10 @@ int main(int argc, char** argv) {
     }
     hycol_gw_tick(&gw, &board);
     ++ticks;
+    if (csv != NULL && sb.now_us >= next_row_us) {
+      csv_row(csv, &gw, sb.now_us);
+      next_row_us = (sb.now_us / 1000u + 1u) * 1000u;
+    }
     if (!quiet && (gw.state != last_state || gw.latched != last_latched)) {
       fprintf(stderr, "t=%" PRIu64 " us tick %" PRIu64 ": %s faults 0x%03x", sb.now_us, ticks, state_name(gw.state),
               (unsigned)gw.latched);
@@ -280,6 +337,10 @@ int main(int argc, char** argv) {
     if (sb.bus[b].error_frames != 0u) printf(" (last can_id 0x%08x)", (unsigned)sb.bus[b].last_error_id);
     printf("\n");
     socketcan_close(&sb.bus[b]);
+  }
+  if (csv != NULL && (ferror(csv) != 0 || fclose(csv) != 0)) {
+    fprintf(stderr, "hycol-softboard: --csv %s: write failed\n", csv_path);
+    return 1;
   }
   if (real_time && ticks > 0)
     printf("period jitter (wake-up lateness): p50 %" PRIu64 " us, p99 %" PRIu64 " us, max %" PRIu64
