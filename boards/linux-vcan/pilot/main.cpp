@@ -5,7 +5,8 @@
 // frames. On the simulated clock of hycol-motorsim: one line per tick on
 // --clock (time in µs), an ack line on --ack after it.
 //
-//   hycol-pilot --model NAME --scenario FILE --bus host=IFACE --clock FD --ack FD [--csv FILE]
+//   hycol-pilot --model NAME --scenario FILE --bus host=IFACE --clock FD --ack FD
+//               [--csv FILE]       (per command: t_us, state, faults, q_ref_<joint>, q_<joint> as reported)
 //               [--stop-at T_US]   (no command from T on: the host stream is lost)
 //               [--telemetry FILE] (the gateway's telemetry decoded, a CSV row per frame)
 //
@@ -130,9 +131,12 @@ int main(int argc, char** argv) {
   FILE* ack_out = fdopen(static_cast<int>(ack_fd), "w");
   if (clock_in == nullptr || ack_out == nullptr) return fail("--clock/--ack: not open file descriptors");
   FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
+  if (!csv_path.empty() && csv == nullptr) return fail("--csv " + csv_path + ": cannot write");
   if (csv != nullptr) {
     std::fprintf(csv, "t_us,state,faults");
-    for (std::uint32_t j = 0; j < config.motor_count; ++j) std::fprintf(csv, ",q_ref_%u,q_%u", j, j);
+    // Joint j of the host link is the model's q index j (hycol_gw_config_check).
+    const char* const* names = sm->model->joint_names;
+    for (std::uint32_t j = 0; j < config.motor_count; ++j) std::fprintf(csv, ",q_ref_%s,q_%s", names[j], names[j]);
     std::fprintf(csv, "\n");
   }
 
