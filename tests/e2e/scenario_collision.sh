@@ -7,8 +7,12 @@
 #   scenario_collision.sh BIN_DIR HYCOL ROBOT_YAML MODEL URDF SCENARIO TICKS OUT_DIR
 #
 # Asserts: safety off, the meshes collide; safety on, no mesh collision over
-# the whole run; both ARMED without a fault. OUT_DIR/summary.txt has each
-# run's closest pairs (mesh and model distances), safety-*/truth.txt more.
+# the whole run; both ARMED without a fault; the plots written.
+# OUT_DIR/summary.txt has each run's closest pairs (mesh and model
+# distances), safety-*/truth.txt more; OUT_DIR/distances.svg,
+# safety_torques.svg and feet.svg the plots (plot_scenario.sh: the model's
+# closest pairs and the safety torques from safety-*/softboard.csv, the foot
+# paths by `hycol fk --trajectory`).
 set -euo pipefail
 bin=$1 hycol=$2 robot=$3 model=$4 urdf=$5 scenario=$6 ticks=$7 out=$8
 source "$(dirname "${BASH_SOURCE[0]}")/world.sh"
@@ -37,5 +41,6 @@ for safety in off on; do
     on:*) fail "safety on: the meshes collide (exit $rc): $(head -2 "$out/safety-$safety/truth.txt")" ;;
   esac
 done
+"$(dirname "${BASH_SOURCE[0]}")/plot_scenario.sh" "$hycol" "$robot" "$scenario" "$out" >> "$out/summary.txt"
 cat "$out/summary.txt"
 echo "PASS: a collision without the safety layer, none with it"
