@@ -146,7 +146,9 @@ int32_t hycol_model_f32_check(const hycol_model_f32* m) {
 }
 
 void hycol_data_f32_init(hycol_data_f32* data) {
-  if (data != 0) memset(data, 0, sizeof *data);
+  if (data == 0) return;
+  memset(data, 0, sizeof *data);
+  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) data->clearance[j] = 1.0f;
 }
 
 /* ------------------------------------------------------------ geometry */
@@ -440,7 +442,10 @@ int32_t hycol_pair_jacobian_f32(const hycol_model_f32* m, const hycol_data_f32* 
 /* ------------------------------------------------------------ evaluation */
 
 static int32_t fail(hycol_data_f32* d, int32_t code) {
-  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) d->tau[j] = 0.0f;
+  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) {
+    d->tau[j] = 0.0f;
+    d->clearance[j] = 0.0f;
+  }
   d->active_count = 0u;
   d->saturated = 0u;
   d->faults[-code] += 1u;
@@ -468,8 +473,11 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
     if (rc != HYCOL_OK) return fail(d, rc);
   }
 
-  float tau[HYCOL_MAX_JOINTS];
-  for (uint32_t j = 0; j < m->joint_count; ++j) tau[j] = 0.0f;
+  float tau[HYCOL_MAX_JOINTS], clearance[HYCOL_MAX_JOINTS];
+  for (uint32_t j = 0; j < m->joint_count; ++j) {
+    tau[j] = 0.0f;
+    clearance[j] = 1.0f;
+  }
   const uint32_t pairs = (uint32_t)m->capsule_pair_count + m->joint_space_pair_count;
   uint8_t active_count = 0u;
   for (uint32_t i = 0; i < pairs; ++i) {
@@ -484,7 +492,11 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
     if (v != 0)
       for (uint32_t k = 0; k < row.count; ++k) rate += row.value[k] * v[row.joint[k]];
     const float force = -g->ke * (distance - g->d0) - g->kv * rate;
-    for (uint32_t k = 0; k < row.count; ++k) tau[row.joint[k]] += row.value[k] * force;
+    const float share = g->d0 > 0.0f ? clamp01(distance / g->d0) : 0.0f;
+    for (uint32_t k = 0; k < row.count; ++k) {
+      tau[row.joint[k]] += row.value[k] * force;
+      if (row.value[k] != 0.0f && share < clearance[row.joint[k]]) clearance[row.joint[k]] = share;
+    }
   }
   uint32_t saturated = 0u;
   for (uint32_t j = 0; j < m->joint_count; ++j) {
@@ -498,7 +510,10 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
       saturated |= 1u << j;
     }
   }
-  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) d->tau[j] = j < m->joint_count ? tau[j] : 0.0f;
+  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) {
+    d->tau[j] = j < m->joint_count ? tau[j] : 0.0f;
+    d->clearance[j] = j < m->joint_count ? clearance[j] : 1.0f;
+  }
   d->active_count = active_count;
   d->saturated = saturated;
   return HYCOL_OK;

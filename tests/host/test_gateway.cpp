@@ -321,6 +321,65 @@ TEST(Gateway, ArmedRelaysTheHostCommandPlusTheSafetyTorqueClamped) {
   EXPECT_GT(seen, 0);
 }
 
+TEST(Gateway, APullAgainstTheSafetyTorqueHasItsStiffnessScaledByTheClearance) {
+  // The crossed legs again; the controller pulls every joint with a safety
+  // torque against it (0.5 rad deeper), and the others along it. Relayed:
+  // kp · clearance (d / d0 of the joint's closest active pair) against, kp along.
+  World w;
+  arm(w);
+  const float crossed[12] = {0, 1.2f, -1.0f, 0, 0, 0, 0, -1.3f, 1.9f, 0, 0, 0};
+  for (int j = 0; j < 12; ++j) {
+    w.q[j] = crossed[j];
+    w.host[j] = {crossed[j], 0, 10.0f, 0.1f, 0};
+  }
+  w.run(30);
+  ASSERT_TRUE(w.gw.model_evaluated);
+  bool against[12] = {};
+  for (int j = 0; j < 12; ++j) {
+    const float t = w.gw.tau_safety[j];
+    against[j] = (j % 2 == 0) && std::abs(t) > 0.05f;  // even joints against, odd ones along
+    const float pull = t == 0.0f ? 0.0f : (against[j] ? -0.5f : 0.5f) * (t > 0 ? 1.0f : -1.0f);
+    w.host[j].q = crossed[j] + pull;
+  }
+  w.run(4);  // the new commands read (a frame a tick)
+  int scaled = 0, kept = 0;
+  for (int k = 0; k < 30; ++k) {
+    w.tick();
+    ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
+    for (uint8_t bus = 0; bus < 2; ++bus)
+      for (const hycol_can_frame& f : w.last_sent[bus]) {
+        const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
+        ASSERT_NE(mo, nullptr);
+        if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE)) continue;
+        const MitCommand c = decode_mit_command(mo->mit, f);
+        const int j = mo->joint;
+        const float clearance = w.gw.data.clearance[j];
+        if (std::abs(w.gw.tau_safety[j]) <= 0.05f) continue;  // a sum of pairs near zero: its sign may turn
+        if (against[j]) {
+          ASSERT_LT(clearance, 1.0f) << "a joint with a safety torque has an active pair";
+          EXPECT_NEAR(c.kp, 10.0f * clearance, 500.0f / 4095.0f) << j;
+          ++scaled;
+        } else {
+          EXPECT_NEAR(c.kp, 10.0f, 500.0f / 4095.0f) << j;
+          ++kept;
+        }
+      }
+  }
+  EXPECT_GT(scaled, 0) << "no joint pulled against its safety torque";
+  EXPECT_GT(kept, 0);
+  // Safety off (the comparison run): no safety torque, no scaling.
+  hycol_gw_set_safety_torque(&w.gw, false);
+  for (int k = 0; k < 30; ++k) {
+    w.tick();
+    for (uint8_t bus = 0; bus < 2; ++bus)
+      for (const hycol_can_frame& f : w.last_sent[bus]) {
+        const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
+        if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE)) continue;
+        EXPECT_NEAR(decode_mit_command(mo->mit, f).kp, 10.0f, 500.0f / 4095.0f) << mo->joint;
+      }
+  }
+}
+
 TEST(Gateway, SafetyTorquePushesCrossedLegsApart) {
   // The left legs crossed (the demo's pose): the model's torque must reach the frames.
   World w;

@@ -19,6 +19,10 @@
  *      J = ∂d/∂q, ḋ = J v, f = -ke (d - d0) - kv ḋ, τ += Jᵀ f; then every τ_j is
  *      saturated to ±torque_limit[j]. The pairs that took part are listed in
  *      data->active (telemetry: which pair tripped).
+ *   5. Per joint, its clearance: the smallest d / d0 (clamped to [0, 1]; 0
+ *      when d0 <= 0) of the active pairs whose J involves the joint, 1 when
+ *      none does. The gateway scales down the relayed stiffness of a joint
+ *      that pulls against its safety torque by it (docs/gateway.md).
  *
  * Pair order: capsule pairs first (index 0..capsule_pair_count-1), then the
  * joint-space pairs; pair_names[] follows the same order ("LINK_A|LINK_B").
@@ -161,6 +165,8 @@ typedef struct {
                                                    hycol_pair_jacobian_f32 computes on demand) */
   float tau[HYCOL_MAX_JOINTS];              /* saturated safety torque, N·m */
   float q[HYCOL_MAX_JOINTS];                /* the joint positions of the last evaluation */
+  float clearance[HYCOL_MAX_JOINTS];        /* per joint, in [0, 1]: the smallest d / d0 of the active pairs
+                                               involving it; 1 when none does, 0 after an error */
   uint8_t active[HYCOL_MAX_PAIRS];          /* pair indices with d < d0, ascending */
   uint8_t active_count;
   uint32_t saturated;                       /* bit j: tau[j] was saturated */

@@ -377,7 +377,11 @@ static joint_command command_for(const hycol_gateway* gw, uint32_t m) {
     const hycol_host_joint_command h = hycol_host_joint_from_counts(&gw->command[HYCOL_HOST_COUNTS_PER_JOINT * j]);
     out.q = h.q;
     out.v = h.v;
-    out.kp = h.kp;
+    /* An additive safety torque cannot stop a PD pull stronger than what
+     * the torque limit leaves it: a pull against it has its stiffness
+     * scaled by the joint's clearance (d / d0 of its closest active pair),
+     * to none at contact (docs/gateway.md, "Stiffness near a collision"). */
+    out.kp = (h.q - gw->q_hat[j]) * gw->tau_safety[j] < 0.0f ? h.kp * gw->data.clearance[j] : h.kp;
     out.kd = h.kd;
     tau += h.tau;
   } else {
