@@ -24,7 +24,7 @@ function(hycol_e2e_scenario name model robot urdf scenario timeout)
   endif()
   string(REPLACE "_" "-" out "scenario-${name}-${model}")
   add_test(NAME e2e.scenario.${name}.${model}
-    COMMAND "${uml}" ${motor_buses} --vcan vcanh:fd -- ${env}
+    COMMAND "${uml}" ${motor_buses} --vcan vcanh:fd --vcan vcanp:fd -- ${env}
       "${CMAKE_CURRENT_SOURCE_DIR}/scenario_collision.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
       "${robot}" ${model} "${urdf}" "${scenario}" 15000 "${CMAKE_CURRENT_BINARY_DIR}/${out}")
   set_tests_properties(e2e.scenario.${name}.${model} PROPERTIES LABELS e2e TIMEOUT ${timeout})
@@ -61,7 +61,7 @@ endif()
 # deterministic on the simulated clock), 0.03 allowed.
 if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
   add_test(NAME e2e.pilot.stand.hookquad
-    COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --
+    COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --vcan vcanp:fd --
       "${CMAKE_CURRENT_SOURCE_DIR}/pilot_tracks.sh" "$<TARGET_FILE_DIR:hycol-softboard>" hookquad
       "${PROJECT_SOURCE_DIR}/host/robots/hookquad/hookquad.urdf"
       "${PROJECT_SOURCE_DIR}/host/robots/hookquad/scenarios/stand.yaml" 8000 0.03
@@ -81,7 +81,7 @@ hycol_e2e_scenario(crossing_legs hookquad "${hookquad}/robot.yaml" "${hookquad}/
 # scenario: SAFE within the timeout, the other drives damping, no collision.
 if(TARGET hycol-pilot AND TARGET hycol_gateway_hookquad)
   add_test(NAME e2e.loss.hookquad
-    COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --
+    COMMAND "${uml}" --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --vcan vcanp:fd --
       "${CMAKE_CURRENT_SOURCE_DIR}/loss.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
       "${PROJECT_SOURCE_DIR}/host/robots/hookquad/robot.yaml" hookquad
       "${PROJECT_SOURCE_DIR}/host/robots/hookquad/hookquad.urdf"
@@ -110,7 +110,7 @@ hycol_e2e_scenario(crossing_feet solo12 "${PROJECT_SOURCE_DIR}/host/robots/solo1
 # and the controller. SAFE within the timeout, the others damping, no collision.
 if(TARGET hycol-pilot AND TARGET hycol_gateway_solo12)
   add_test(NAME e2e.loss.solo12
-    COMMAND "${uml}" --vcan vcan0:fd --vcan vcan1:fd --vcan vcanh:fd --
+    COMMAND "${uml}" --vcan vcan0:fd --vcan vcan1:fd --vcan vcanh:fd --vcan vcanp:fd --
       env "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --contacts off"
       "${CMAKE_CURRENT_SOURCE_DIR}/loss.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
       "${PROJECT_SOURCE_DIR}/host/robots/solo12/robot.yaml" solo12 "${solo12_urdf}"

@@ -45,21 +45,10 @@ served=$(sed -n 's/.* \([0-9]*\) commands served, \([0-9]*\) replies, \([0-9]*\)
 read -r commands replies in_flight <<< "$served"
 [[ $commands -gt 0 && $(( replies + in_flight )) -eq $commands ]] ||
   fail "$commands commands, $replies replies + $in_flight on the wire: every command answers"
-# Each motor bus within the plan's load budget.
-grep '^bus ' "$out/motorsim.txt" > "$out/buses.txt"  # (no /dev/fd for <(...) inside user-mode Linux)
-[[ $(wc -l < "$out/buses.txt") -gt 0 ]] || fail "no bus in the simulator's report"
+# Each bus within the plan's load budget, every motor at >= 90 % of its rate, in motor mode.
+check_bus_plan "$out/motorsim.txt"
+grep '^motor ' "$out/motorsim.txt" > "$out/motors.txt"  # (no /dev/fd for <(...) inside user-mode Linux)
 while read -r line; do
-  awk '{ for (i = 1; i <= NF; ++i) { if ($i == "load") load = $(i + 1); if ($i == "budget") budget = $(i + 1) } }
-       END { sub("%.*", "", load); sub("%.*", "", budget); exit !(budget != "" && load + 0 <= budget + 0) }' <<< "$line" ||
-    fail "a bus beyond the plan's load budget (or no plan): $line"
-done < "$out/buses.txt"
-# Every motor at >= 90 % of the plan's rate, in motor mode.
-grep '^motor ' "$out/motorsim.txt" > "$out/motors.txt"
-[[ $(wc -l < "$out/motors.txt") -gt 0 ]] || fail "no motor in the simulator's report"
-while read -r line; do
-  mode=$(sed -n 's/^motor [0-9]* ([^)]*): \([a-z-]*\), .*/\1/p' <<< "$line")
-  share=$(sed -n 's/.*(plan [0-9.]* Hz, \([0-9.]*\)%).*/\1/p' <<< "$line")
-  [[ "$mode" == active ]] || fail "not active: $line"
-  [[ -n "$share" ]] && awk -v s="$share" 'BEGIN { exit !(s >= 90) }' || fail "below 90 % of the plan's rate: $line"
+  [[ "$(sed -n 's/^motor [0-9]* ([^)]*): \([a-z-]*\), .*/\1/p' <<< "$line")" == active ]] || fail "not active: $line"
 done < "$out/motors.txt"
 echo "PASS: $commands commands answered; every drive active at >= 90 % of the plan's rate; every bus within its budget"

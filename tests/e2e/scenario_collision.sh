@@ -7,7 +7,9 @@
 #   scenario_collision.sh BIN_DIR HYCOL ROBOT_YAML MODEL URDF SCENARIO TICKS OUT_DIR
 #
 # Asserts: safety off, the meshes collide; safety on, no mesh collision over
-# the whole run; both ARMED without a fault; the plots written.
+# the whole run; both ARMED without a fault; every bus within the plan's
+# load budget and every motor at >= 90 % of its planned rate (the wire of
+# hycol-motorsim); the plots written.
 # OUT_DIR/summary.txt has each run's closest pairs (mesh and model
 # distances), safety-*/truth.txt more; OUT_DIR/distances.svg,
 # safety_torques.svg and feet.svg the plots (plot_scenario.sh: the model's
@@ -19,6 +21,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/world.sh"
 mkdir -p "$out"
 rm -rf "${out:?}"/*
 : > "$out/summary.txt"
+"$hycol" busplan "$robot" --json > "$out/plan.json" || fail "hycol busplan $robot failed"
+export PLAN=$out/plan.json
 for safety in off on; do
   mkdir -p "$out/safety-$safety"
   start_candump "$out/safety-$safety"
@@ -32,7 +36,9 @@ for safety in off on; do
   closest=$(awk -F, 'NR > 1 && $7 != "" { if (min == "" || $7 + 0 < min) { min = $7 + 0; pair = $8 } } END { print min " m (" pair ")" }' \
     "$out/safety-$safety/telemetry.csv")
   { echo "== safety $safety (exit $rc); the gateway's telemetry: closest capsule pair $closest"
-    head -14 "$out/safety-$safety/truth.txt"; } >> "$out/summary.txt"
+    head -14 "$out/safety-$safety/truth.txt"
+    grep '^bus .* load ' "$out/safety-$safety/motorsim.txt"; } >> "$out/summary.txt"
+  check_bus_plan "$out/safety-$safety/motorsim.txt"
   [[ $(wc -l < "$out/safety-$safety/telemetry.csv") -gt 100 ]] || fail "safety $safety: fewer than 100 telemetry frames"
   case "$safety:$rc" in
     off:3) ;;

@@ -1,5 +1,8 @@
 # Sourced by the e2e scripts: the soft-board world on vcan0, vcan1 (motor
-# buses) and vcanh (host bus), inside user-mode Linux.
+# buses) and vcanh (host bus, the gateway's side), inside user-mode Linux.
+# hycol-motorsim models every bus as a wire with bit times: the motor buses
+# between the soft-board and its drives, the host bus between vcanp (the
+# pilot's side) and vcanh (--bridge).
 #
 #   start_candump OUT            candump -L of the three buses into OUT/traffic.log, once it listens
 #   stop_candump
@@ -9,10 +12,30 @@
 #       joints.csv (hycol-motorsim), pilot.csv and telemetry.csv (hycol-pilot),
 #       softboard.csv (hycol-softboard: safety torques and the model's
 #       closest pairs per ms).
-#       MOTORSIM_ARGS / PILOT_ARGS add arguments; END (default "ARMED,
-#       faults latched 0x000") is the soft-board's expected final line.
+#       MOTORSIM_ARGS / PILOT_ARGS add arguments; PLAN (a `hycol busplan
+#       --json` file) puts the plan's loads and rates beside the measured
+#       ones in motorsim.txt; END (default "ARMED, faults latched 0x000") is
+#       the soft-board's expected final line.
+#   check_bus_plan MOTORSIM_TXT  every bus's load within the plan's budget and
+#       every motor at >= 90 % of the plan's rate (hycol-motorsim's report of
+#       a run with PLAN set)
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
+
+check_bus_plan() {
+  local report=$1 line share
+  grep -q '^bus .*; plan ' "$report" || fail "$report: no bus with its plan"
+  while read -r line; do
+    awk '{ for (i = 1; i <= NF; ++i) { if ($i == "load") load = $(i + 1); if ($i == "budget") budget = $(i + 1) } }
+         END { sub("%.*", "", load); sub("%.*", "", budget); exit !(budget != "" && load + 0 <= budget + 0) }' <<< "$line" ||
+      fail "a bus beyond the plan's load budget (or without a plan): $line"
+  done <<< "$(grep '^bus .* load ' "$report")"
+  grep -q '^motor ' "$report" || fail "$report: no motor"
+  while read -r line; do
+    share=$(sed -n 's/.*(plan [0-9.]* Hz, \([0-9.]*\)%).*/\1/p' <<< "$line")
+    [[ -n "$share" ]] && awk -v s="$share" 'BEGIN { exit !(s >= 90) }' || fail "below 90 % of the plan's rate: $line"
+  done <<< "$(grep '^motor ' "$report")"
+}
 
 start_candump() {
   local out=$1
@@ -39,15 +62,17 @@ run_world() {
   rm -f "$out"/*.clock "$out"/*.ack
   mkfifo "$out/pilot.clock" "$out/pilot.ack" "$out/board.clock" "$out/board.ack"
   # shellcheck disable=SC2086
-  "$bin/hycol-pilot" --model "$model" --scenario "$scenario" --bus host=vcanh --clock 3 --ack 4 --csv "$out/pilot.csv" \
+  "$bin/hycol-pilot" --model "$model" --scenario "$scenario" --bus host=vcanp --clock 3 --ack 4 --csv "$out/pilot.csv" \
     --telemetry "$out/telemetry.csv" ${PILOT_ARGS:-} \
     3< "$out/pilot.clock" 4> "$out/pilot.ack" > "$out/pilot.txt" 2> "$out/pilot.err" &
   local pilot=$!
   "$bin/hycol-softboard" --model "$model" --bus can0=vcan0 --bus can1=vcan1 --bus host=vcanh --clock 3 --ack 4 \
     --safety "$safety" --csv "$out/softboard.csv" 3< "$out/board.clock" 4> "$out/board.ack" > "$out/softboard.txt" 2> "$out/softboard.err" &
   local board=$!
-  "$bin/hycol-motorsim" --model "$model" --urdf "$urdf" --bus can0=vcan0 --bus can1=vcan1 --ticks "$ticks" \
-    --csv "$out/joints.csv" --clock-out 5 --ack-in 6 --clock-out 7 --ack-in 8 ${MOTORSIM_ARGS:-} \
+  local plan=()
+  [[ -n "${PLAN:-}" ]] && plan=(--plan "$PLAN")
+  "$bin/hycol-motorsim" --model "$model" --urdf "$urdf" --bus can0=vcan0 --bus can1=vcan1 --bridge host=vcanp,vcanh \
+    "${plan[@]}" --ticks "$ticks" --csv "$out/joints.csv" --clock-out 5 --ack-in 6 --clock-out 7 --ack-in 8 ${MOTORSIM_ARGS:-} \
     5> "$out/pilot.clock" 6< "$out/pilot.ack" 7> "$out/board.clock" 8< "$out/board.ack" \
     > "$out/motorsim.txt" 2> "$out/motorsim.err" || fail "hycol-motorsim: $(cat "$out/motorsim.err")"
   wait "$board" || fail "hycol-softboard exited with $? ($(cat "$out/softboard.err"))"
