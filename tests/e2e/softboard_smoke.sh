@@ -9,12 +9,14 @@
 # protocol's stop at the bus plan's rate, answer the host with state frames,
 # and take a host command frame sent by cansend (its sequence number comes
 # back in the state frames). Simulated time: 400 ticks of 100 µs, released
-# through a pipe; the traffic is logged by candump -L (replayable with
-# canplayer) into OUT_DIR/traffic.log.
+# through a pipe; the traffic is logged by candump -L into
+# OUT_DIR/traffic.log, which canplayer then replays onto the same buses
+# (recorded again into OUT_DIR/replay.log: the same frames, in order on
+# each interface).
 set -euo pipefail
 softboard=$1 model=$2 out=$3
 mkdir -p "$out"
-rm -f "$out"/{traffic.log,ack.txt,softboard.txt,softboard.err,clock}
+rm -f "$out"/{traffic.log,replay.log,ack.txt,softboard.txt,softboard.err,clock}
 source "$(dirname "${BASH_SOURCE[0]}")/world.sh"
 
 start_candump "$out"
@@ -76,4 +78,17 @@ for bus in vcan0 vcan1; do
     [[ $others -eq 0 ]] || fail "$others frames on $bus are not the moteus stop"
   fi
 done
-echo "PASS: $state_frames state frames, $echoed echoing sequence 0x42; motor stops on vcan0 and vcan1"
+# The log replays: canplayer sends every frame again on the interface it
+# names (no soft-board running now), candump records them.
+frames_of() { grep -v ' 7FF#' "$1" | awk '{ print $2, $3 }' | sort -s -k1,1; }  # per interface, in order
+frames_of "$out/traffic.log" > "$out/traffic.frames"
+mkdir -p "$out/replay"
+start_candump "$out/replay"
+canplayer -t -I "$out/traffic.log" || fail "canplayer could not replay $out/traffic.log"
+stop_candump
+mv "$out/replay/traffic.log" "$out/replay.log"
+rmdir "$out/replay"
+frames_of "$out/replay.log" > "$out/replay.frames"
+cmp -s "$out/traffic.frames" "$out/replay.frames" ||
+  fail "the replay differs from the log ($(wc -l < "$out/traffic.frames") frames logged, $(wc -l < "$out/replay.frames") replayed)"
+echo "PASS: $state_frames state frames, $echoed echoing sequence 0x42; motor stops on vcan0 and vcan1; the log replayed ($(wc -l < "$out/replay.frames") frames)"
