@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <atomic>
 #include <mutex>
 
@@ -13,6 +14,7 @@
 #include "hycol/collision_scene.hpp"
 #include "hycol/error.hpp"
 #include "hycol/kinematics.hpp"
+#include "hycol/loop/gateway.h"
 #include "hycol/parallel.hpp"
 
 namespace hycol {
@@ -285,6 +287,48 @@ JointTable read_joint_table(const std::string& path, const std::vector<std::stri
   }
   if (table.q.empty()) throw InputError(path + ": no rows");
   return table;
+}
+
+TrackingResult check_tracking(const SafetyModelDescription& d, const std::string& reference_csv,
+                              const std::string& actual_csv) {
+  const JointTable reference = read_joint_table(reference_csv, d.joint_names, "q_ref_", "t_us", true);
+  const JointTable state = read_joint_table(reference_csv, d.joint_names, "q_ref_", "state", true);
+  const JointTable actual = read_joint_table(actual_csv, d.joint_names, "q_", "t_us", true);
+  std::map<std::string, std::size_t> actual_row;  // t_us cell -> row
+  for (std::size_t r = 0; r < actual.keys.size(); ++r) actual_row.emplace(actual.keys[r], r);
+  const FirmwareModel fw(d, FirmwarePath::Float);
+  FirmwareModel::Scratch scratch(fw);
+  std::vector<double> distance(fw.pair_count());
+  const std::size_t capsule_pairs = d.capsule_pairs.size();
+  const std::string armed = std::to_string(static_cast<int>(HYCOL_GW_ARMED));
+  TrackingResult t;
+  t.reference_rows = reference.q.size();
+  double sum2 = 0;
+  std::uint64_t terms = 0;
+  for (std::size_t r = 0; r < reference.q.size(); ++r) {
+    if (state.keys[r] != armed) continue;
+    const auto at = actual_row.find(reference.keys[r]);
+    if (at == actual_row.end()) continue;
+    fw.distances(reference.q[r].data(), scratch, distance.data());
+    bool free = true;
+    for (std::size_t p = 0; p < distance.size() && free; ++p)
+      free = distance[p] >= (p < capsule_pairs ? d.capsule_gains.d0 : d.joint_space_gains.d0);
+    if (!free) continue;
+    ++t.free_rows;
+    const std::vector<double>& q = actual.q[at->second];
+    for (std::size_t j = 0; j < q.size(); ++j) {
+      const double e = std::fabs(q[j] - reference.q[r][j]);
+      sum2 += e * e;
+      ++terms;
+      if (e > t.max_error) {
+        t.max_error = e;
+        t.max_joint = d.joint_names[j];
+        t.max_time = reference.keys[r];
+      }
+    }
+  }
+  t.rms_error = terms > 0 ? std::sqrt(sum2 / static_cast<double>(terms)) : 0.0;
+  return t;
 }
 
 std::vector<std::vector<double>> read_trajectory_csv(const std::string& path, const std::vector<std::string>& joints) {

@@ -11,7 +11,8 @@
 # load budget and every motor at >= 90 % of its planned rate (the wire of
 # hycol-motorsim); the plots written.
 # OUT_DIR/summary.txt has each run's closest pairs (mesh and model
-# distances), safety-*/truth.txt more; OUT_DIR/distances.svg,
+# distances), the tracking error where the reference is free and the buses'
+# loads, safety-*/truth.txt more; OUT_DIR/distances.svg,
 # safety_torques.svg and feet.svg the plots (plot_scenario.sh: the model's
 # closest pairs and the safety torques from safety-*/softboard.csv, the foot
 # paths by `hycol fk --trajectory`).
@@ -29,7 +30,8 @@ for safety in off on; do
   run_world "$bin" "$model" "$urdf" "$scenario" "$ticks" "$safety" "$out/safety-$safety"
   stop_candump
   set +e
-  "$hycol" validate "$robot" --trajectory "$out/safety-$safety/joints.csv" > "$out/safety-$safety/truth.txt" 2>&1
+  "$hycol" validate "$robot" --trajectory "$out/safety-$safety/joints.csv" --tracking "$out/safety-$safety/pilot.csv" \
+    > "$out/safety-$safety/truth.txt" 2>&1
   rc=$?
   set -e
   # The gateway's own view (telemetry at its rate): the closest capsule pair it saw.
@@ -37,8 +39,11 @@ for safety in off on; do
     "$out/safety-$safety/telemetry.csv")
   { echo "== safety $safety (exit $rc); the gateway's telemetry: closest capsule pair $closest"
     head -14 "$out/safety-$safety/truth.txt"
+    grep '^tracking ' "$out/safety-$safety/truth.txt" || true
     grep '^bus .* load ' "$out/safety-$safety/motorsim.txt"; } >> "$out/summary.txt"
   check_bus_plan "$out/safety-$safety/motorsim.txt"
+  free=$(sed -n 's/^tracking where the reference is free .*: \([0-9]*\) of [0-9]* rows.*/\1/p' "$out/safety-$safety/truth.txt")
+  [[ -n "$free" && $free -gt 0 ]] || fail "safety $safety: no row where the reference is free to measure the tracking on"
   [[ $(wc -l < "$out/safety-$safety/telemetry.csv") -gt 100 ]] || fail "safety $safety: fewer than 100 telemetry frames"
   case "$safety:$rc" in
     off:3) ;;

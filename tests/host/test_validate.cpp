@@ -203,4 +203,71 @@ TEST(Validate, TrajectoryRowsAgainstTheMeshes) {
   }
 }
 
+// Tracking where the reference is free: only ARMED rows whose reference no
+// model pair comes within d0 of, and that have the simulated joints at the
+// same time, count; the error is |q - q_ref| over every joint.
+TEST(Validate, TrackingCountsOnlyFreeArmedReferences) {
+  const auto& names = hookquad().d.joint_names;
+  const std::vector<double> standing(12, 0.0);
+  const std::vector<double> crossed = {0, 1.2, -1.0, 0, 0, 0, 0, -1.3, 1.9, 0, 0, 0};
+  const std::string dir = hycol::test::temp_dir("tracking");
+  const std::string reference = dir + "/pilot.csv", actual = dir + "/joints.csv";
+  auto row = [](std::ofstream& f, const std::vector<double>& q, double add) {
+    for (double x : q) f << "," << x + add;
+  };
+  {
+    std::ofstream f(reference);
+    f << "t_us,state,faults";
+    for (const auto& j : names) f << ",q_ref_" << j << ",q_" << j;  // pilot.csv interleaves them
+    f << "\n";
+    auto line = [&](int t, int state, const std::vector<double>& q) {
+      f << t << "," << state << ",0";
+      for (double x : q) f << "," << x << ",nan";  // the gateway's q: not used
+      f << "\n";
+    };
+    line(0, 1, standing);      // WAIT_DRIVERS: not relayed
+    line(1000, 2, standing);   // counts: error 0.02 on joint 3
+    line(2000, 2, standing);   // counts: error 0.05 on joint 7 (the largest)
+    line(3000, 2, crossed);    // the reference collides: not free
+    line(4000, 3, standing);   // SAFE
+    line(5000, 2, standing);   // no simulated joints at 5 ms
+  }
+  {
+    std::ofstream f(actual);
+    f << "t_us";
+    for (const auto& j : names) f << ",q_" << j;
+    f << "\n";
+    std::vector<double> a = standing, b = standing;
+    a[3] = 0.02;
+    b[7] = -0.05;
+    for (int t = 0; t <= 4000; t += 1000) {
+      f << t;
+      row(f, t == 1000 ? a : t == 2000 ? b : t == 3000 ? standing : standing, t == 3000 ? 0.5 : 0.0);
+      f << "\n";
+    }
+  }
+  const TrackingResult t = check_tracking(hookquad().d, reference, actual);
+  EXPECT_EQ(t.reference_rows, 6u);
+  EXPECT_EQ(t.free_rows, 2u);
+  EXPECT_NEAR(t.max_error, 0.05, 1e-12);
+  EXPECT_EQ(t.max_joint, names[7]);
+  EXPECT_EQ(t.max_time, "2000");
+  EXPECT_NEAR(t.rms_error, std::sqrt((0.02 * 0.02 + 0.05 * 0.05) / 24.0), 1e-12);
+  // A reference without its state column is refused, naming it.
+  {
+    std::ofstream f(dir + "/nostate.csv");
+    f << "t_us";
+    for (const auto& j : names) f << ",q_ref_" << j;
+    f << "\n0";
+    row(f, standing, 0.0);
+    f << "\n";
+  }
+  try {
+    check_tracking(hookquad().d, dir + "/nostate.csv", actual);
+    FAIL() << "a reference without its state was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nostate.csv:1: no column state"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace

@@ -84,6 +84,24 @@ struct TrajectoryResult {
 TrajectoryResult check_trajectory(const Robot& robot, const SafetyModelDescription& d,
                                   const std::vector<std::vector<double>>& rows);
 
+// Tracking where the reference is free (#8): per row of the controller's
+// reference (hycol-pilot's CSV: t_us, state, q_ref_<joint>) that the gateway
+// relayed (state ARMED) and at whose configuration no model pair comes
+// within its activation distance d0 (the safety layer has no reason to act
+// there), the error |q - q_ref| of every joint against the simulated joints
+// at the same time (hycol-motorsim's CSV: t_us, q_<joint>; a reference row
+// without one is not counted). Throws InputError naming the file, line and
+// column.
+struct TrackingResult {
+  std::uint64_t reference_rows = 0;  // rows of the reference file
+  std::uint64_t free_rows = 0;       // ARMED, the reference free, the joints known at that time
+  double max_error = 0;              // rad, over the free rows and every joint
+  double rms_error = 0;              // rad, the same set
+  std::string max_joint, max_time;   // where the largest error is (its t_us cell)
+};
+TrackingResult check_tracking(const SafetyModelDescription& d, const std::string& reference_csv,
+                              const std::string& actual_csv);
+
 // CSVs of joint positions, one configuration per row: hycol-motorsim's
 // joints.csv (q_<joint>), hycol-pilot's pilot.csv (q_ref_<joint> and q_<joint>).
 struct JointTable {

@@ -4,6 +4,7 @@
 // (the examples say where), 2 for bad input, 1 for other failures.
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -40,7 +41,7 @@ Command register_validate(CLI::App& app) {
                                  "missed collisions and the lost range, whole robot and per pair");
   struct Args {
     RobotArgs robot;
-    std::string models, pairs, tables, trajectory;
+    std::string models, pairs, tables, trajectory, tracking;
     std::uint64_t samples = 100000, seed = 1;
     unsigned threads = 0;
     bool json = false, fixed = false;
@@ -62,12 +63,19 @@ Command register_validate(CLI::App& app) {
                   "Instead of uniform samples, every row of a CSV of joint positions (q_<joint> columns, as "
                   "hycol-motorsim --csv writes): mesh collisions and distances per pair; exit 3 when the meshes "
                   "collide");
+  cmd->add_option("--tracking", args->tracking,
+                  "With --trajectory: the controller's CSV (hycol-pilot --csv: t_us, state, q_ref_<joint>); also "
+                  "report the tracking error where the reference is free (ARMED, no model pair within d0 of it)");
   return [args]() {
     const auto t0 = std::chrono::steady_clock::now();
+    if (!args->tracking.empty() && args->trajectory.empty())
+      throw InputError("--tracking " + args->tracking + ": needs --trajectory (the simulated joints to compare with)");
     const Robot robot = load(args->robot);
     const SafetyModelDescription d = describe_safety_model(robot, args->models, args->pairs);
     if (!args->trajectory.empty()) {
       const TrajectoryResult t = check_trajectory(robot, d, read_trajectory_csv(args->trajectory, d.joint_names));
+      std::optional<TrackingResult> tracking;
+      if (!args->tracking.empty()) tracking = check_tracking(d, args->tracking, args->trajectory);
       if (args->json) {
         nlohmann::json j;
         j["trajectory"] = args->trajectory;
@@ -79,6 +87,11 @@ Command register_validate(CLI::App& app) {
                                 {"collisions", p.collisions},
                                 {"min_mesh_distance", p.min_mesh_distance},
                                 {"min_model_distance", p.min_model_distance}});
+        if (tracking)
+          j["tracking"] = {{"reference", args->tracking},        {"reference_rows", tracking->reference_rows},
+                           {"free_rows", tracking->free_rows},   {"max_error_rad", tracking->max_error},
+                           {"rms_error_rad", tracking->rms_error}, {"max_joint", tracking->max_joint},
+                           {"max_t_us", tracking->max_time}};
         std::printf("%s\n", j.dump(2).c_str());
       } else {
         std::printf("%s: %llu rows, mesh collisions in %llu\n", args->trajectory.c_str(),
@@ -94,6 +107,13 @@ Command register_validate(CLI::App& app) {
           std::printf("  %-32s %10llu %16s %17s\n", order[k]->name.c_str(),
                       static_cast<unsigned long long>(order[k]->collisions), fmt(order[k]->min_mesh_distance, 4).c_str(),
                       fmt(order[k]->min_model_distance, 4).c_str());
+        if (tracking)
+          std::printf("tracking where the reference is free (ARMED, no model pair within d0 of it): %llu of %llu "
+                      "rows, max |q - q_ref| %.4f rad (%s at t_us %s), RMS %.4f rad\n",
+                      static_cast<unsigned long long>(tracking->free_rows),
+                      static_cast<unsigned long long>(tracking->reference_rows), tracking->max_error,
+                      tracking->max_joint.empty() ? "-" : tracking->max_joint.c_str(),
+                      tracking->max_time.empty() ? "-" : tracking->max_time.c_str(), tracking->rms_error);
       }
       return t.colliding_rows == 0 ? 0 : 3;
     }
