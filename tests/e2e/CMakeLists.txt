@@ -98,12 +98,13 @@ hycol_e2e_scenario(hook_shoulder hookquad "${hookquad}/robot.yaml" "${hookquad}/
   "${hookquad}/scenarios/hook_shoulder.yaml" 600)
 
 # Solo-12's front feet crossing (host/robots/solo12/scenarios/
-# crossing_feet.yaml): MuJoCo on the shared meshes, its contacts off (the
-# hulls of base and upper legs overlap at rest; the truth is FCL).
+# crossing_feet.yaml): MuJoCo on the shared meshes, contacts between the legs
+# only (--no-contact base_link: the hulls of base and upper legs overlap at
+# rest); the truth is FCL on the meshes.
 set(solo12_urdf "${HYCOL_SHARED_DIR}/robots/example-robot-data/robots/solo_description/robots/solo12.urdf")
 hycol_e2e_scenario(crossing_feet solo12 "${PROJECT_SOURCE_DIR}/host/robots/solo12/robot.yaml" "${solo12_urdf}"
   "${PROJECT_SOURCE_DIR}/host/robots/solo12/scenarios/crossing_feet.yaml" 900 FD
-  ENV "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --contacts off")
+  ENV "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --no-contact base_link")
 
 # Losses on Solo-12 while its front feet move towards each other (the
 # crossing feet at 0.4 s): a drive (FR_HAA, joint 3, one of the two crossing)
@@ -111,7 +112,7 @@ hycol_e2e_scenario(crossing_feet solo12 "${PROJECT_SOURCE_DIR}/host/robots/solo1
 if(TARGET hycol-pilot AND TARGET hycol_gateway_solo12)
   add_test(NAME e2e.loss.solo12
     COMMAND "${uml}" --vcan vcan0:fd --vcan vcan1:fd --vcan vcanh:fd --vcan vcanp:fd --
-      env "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --contacts off"
+      env "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --no-contact base_link"
       "${CMAKE_CURRENT_SOURCE_DIR}/loss.sh" "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol>
       "${PROJECT_SOURCE_DIR}/host/robots/solo12/robot.yaml" solo12 "${solo12_urdf}"
       "${PROJECT_SOURCE_DIR}/host/robots/solo12/scenarios/crossing_feet.yaml" 3
@@ -123,5 +124,5 @@ endif()
 # shoulder_into_body.yaml): the joint-space pair FL_UPPER_LEG|base_link.
 hycol_e2e_scenario(shoulder_into_body solo12 "${PROJECT_SOURCE_DIR}/host/robots/solo12/robot.yaml" "${solo12_urdf}"
   "${PROJECT_SOURCE_DIR}/host/robots/solo12/scenarios/shoulder_into_body.yaml" 900 FD
-  ENV "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --contacts off")
+  ENV "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --no-contact base_link")
 

@@ -17,11 +17,14 @@
 //
 //   hycol-motorsim --model NAME --urdf FILE --bus BUS=IFACE... (--clock-out FD --ack-in FD)...
 //                  [--ticks N] [--csv FILE] [--mute JOINT@T_US] [--package-path NAME=DIR]
-//                  [--contacts on|off] [--reply-latency-us US] [--plan FILE]
+//                  [--contacts on|off] [--no-contact BODY]... [--reply-latency-us US] [--plan FILE]
 //                  [--bridge host=CONTROLLER_IFACE,GATEWAY_IFACE]
 //
 // --mute: from T on, that joint's drive still acts on the commands it gets
 // but its replies are lost (the gateway's reply timeout is what is tested).
+// --no-contact BODY: that body's geoms collide with nothing in MuJoCo (its
+// convex hulls are not faithful: Solo-12's base overlaps its upper legs at
+// rest), the other contacts stay (leg against leg).
 // --reply-latency-us: a drive's reply is ready that long after its command
 // has arrived (default 0). --plan: `hycol busplan --json` of the robot: the
 // report at exit sets each bus's load and each motor's rate beside the plan's.
@@ -164,6 +167,25 @@ BusPlan read_plan(const std::string& path) {
   return plan;
 }
 
+// The URDF's root link (no joint's child): MuJoCo merges it into its world
+// body when the base is fixed, so it has no body of its own name.
+std::string urdf_root_link(const std::string& urdf) {
+  std::ifstream in(urdf);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::vector<std::string> links;
+  std::map<std::string, bool> child;
+  const std::regex link(R"re(<link\s+name="([^"]+)")re"), joint_child(R"re(<child\s+link="([^"]+)")re");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator(); ++it)
+    links.push_back((*it)[1].str());
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), joint_child); it != std::sregex_iterator(); ++it)
+    child[(*it)[1].str()] = true;
+  for (const std::string& l : links)
+    if (!child.count(l)) return l;
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -174,6 +196,7 @@ int main(int argc, char** argv) {
   long mute_joint = -1;
   std::map<std::string, std::string> packages;
   bool contacts = true;
+  std::vector<std::string> no_contact;
   double reply_latency_us = 0;
   std::string plan_path, bridge_arg;
   unsigned long long mute_at_us = 0;
@@ -201,6 +224,8 @@ int main(int argc, char** argv) {
       reply_latency_us = std::strtod(v, &end);
       if (end == v || *end != '\0' || !(reply_latency_us >= 0 && reply_latency_us <= 1e6))
         return fail("--reply-latency-us: a number of µs in [0, 1e6], got '" + std::string(v) + "'");
+    } else if (a == "--no-contact") {
+      no_contact.push_back(v);
     } else if (a == "--bridge") {
       bridge_arg = v;
     } else if (a == "--plan") {
@@ -247,6 +272,18 @@ int main(int argc, char** argv) {
   // overlap at rest (../shared/NOTES.md): the collision truth is FCL on the
   // meshes along the run instead (hycol validate --trajectory).
   if (!contacts) m->opt.disableflags |= mjDSBL_CONTACT;
+  for (const std::string& body : no_contact) {
+    int id = mj_name2id(m, mjOBJ_BODY, body.c_str());
+    if (id < 0 && body == urdf_root_link(urdf)) id = 0;  // the fixed base: MuJoCo's world body
+    if (id < 0) return fail("--no-contact: " + urdf + " has no body '" + body + "'");
+    int geoms = 0;
+    for (int g = 0; g < m->ngeom; ++g)
+      if (m->geom_bodyid[g] == id) {
+        m->geom_contype[g] = m->geom_conaffinity[g] = 0;
+        ++geoms;
+      }
+    if (geoms == 0) return fail("--no-contact: body '" + body + "' has no geometry in MuJoCo's model");
+  }
   mjData* d = mj_makeData(m);
   std::vector<int> qpos(config.motor_count), dof(config.motor_count);
   for (std::uint32_t j = 0; j < config.motor_count; ++j) {
