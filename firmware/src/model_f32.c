@@ -445,6 +445,7 @@ static int32_t fail(hycol_data_f32* d, int32_t code) {
   for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) {
     d->tau[j] = 0.0f;
     d->clearance[j] = 0.0f;
+    d->away[j] = 0.0f;
   }
   d->active_count = 0u;
   d->saturated = 0u;
@@ -473,10 +474,15 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
     if (rc != HYCOL_OK) return fail(d, rc);
   }
 
-  float tau[HYCOL_MAX_JOINTS], clearance[HYCOL_MAX_JOINTS];
+  /* tau is kept local until it is known finite; clearance and away go
+   * straight to the data (an error later resets them with fail()). */
+  float tau[HYCOL_MAX_JOINTS];
+  float* clearance = d->clearance;
+  float* away = d->away;
   for (uint32_t j = 0; j < m->joint_count; ++j) {
     tau[j] = 0.0f;
     clearance[j] = 1.0f;
+    away[j] = 0.0f;
   }
   const uint32_t pairs = (uint32_t)m->capsule_pair_count + m->joint_space_pair_count;
   uint8_t active_count = 0u;
@@ -494,8 +500,13 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
     const float force = -g->ke * (distance - g->d0) - g->kv * rate;
     const float share = g->d0 > 0.0f ? clamp01(distance / g->d0) : 0.0f;
     for (uint32_t k = 0; k < row.count; ++k) {
-      tau[row.joint[k]] += row.value[k] * force;
-      if (row.value[k] != 0.0f && share < clearance[row.joint[k]]) clearance[row.joint[k]] = share;
+      const uint32_t jk = row.joint[k];
+      const float jv = row.value[k];
+      tau[jk] += jv * force;
+      if (jv != 0.0f && share < clearance[jk]) {
+        clearance[jk] = share;
+        away[jk] = jv > 0.0f ? 1.0f : -1.0f;
+      }
     }
   }
   uint32_t saturated = 0u;
@@ -510,10 +521,7 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
       saturated |= 1u << j;
     }
   }
-  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) {
-    d->tau[j] = j < m->joint_count ? tau[j] : 0.0f;
-    d->clearance[j] = j < m->joint_count ? clearance[j] : 1.0f;
-  }
+  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) d->tau[j] = j < m->joint_count ? tau[j] : 0.0f;
   d->active_count = active_count;
   d->saturated = saturated;
   return HYCOL_OK;

@@ -7,8 +7,9 @@
 #
 # Asserts, for each: the gateway goes SAFE with the right fault latched
 # within its timeout (reply: reply_timeout_us; host: host_timeout_us) plus two
-# ticks; the other drives keep being commanded (damping with the safety
-# torque: they stay in motor mode); and no mesh collision over the run.
+# ticks; every drive keeps being commanded (damping, the others with the
+# safety torque: all stay in motor mode, the lost one too); and no mesh
+# collision over the run.
 set -euo pipefail
 bin=$1 hycol=$2 robot=$3 model=$4 urdf=$5 scenario=$6 joint=$7 out=$8
 source "$(dirname "${BASH_SOURCE[0]}")/world.sh"
@@ -37,7 +38,8 @@ stop_candump
 reply_timeout=$(grep -o 'driver_reply_us: [0-9]*' "$(dirname "$robot")/can.yaml" | grep -o '[0-9]*$')
 n=$(check "$out/drive" reply_timeout "$reply_timeout")
 motors=$(grep -c '^motor ' "$out/drive/motorsim.txt")
-[[ $n -ge $(( motors - 1 )) ]] || fail "the other drives left motor mode ($n of $motors active)"
+# The lost drive too: damped, not stopped (docs/gateway.md).
+[[ $n -eq $motors ]] || fail "drives left motor mode after a drive was lost ($n of $motors active)"
 
 mkdir -p "$out/host"
 start_candump "$out/host"

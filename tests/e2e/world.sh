@@ -31,6 +31,8 @@ check_bus_plan() {
       fail "a bus beyond the plan's load budget (or without a plan): $line"
   done <<< "$(grep '^bus .* load ' "$report")"
   grep -q '^motor ' "$report" || fail "$report: no motor"
+  ! grep -q 'frames not delivered' "$report" || grep -q '; 0 frames not delivered' "$report" ||
+    fail "$report: the host bus's bridge could not deliver every frame"
   while read -r line; do
     share=$(sed -n 's/.*(plan [0-9.]* Hz, \([0-9.]*\)%).*/\1/p' <<< "$line")
     [[ -n "$share" ]] && awk -v s="$share" 'BEGIN { exit !(s >= 90) }' || fail "below 90 % of the plan's rate: $line"

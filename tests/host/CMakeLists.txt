@@ -79,6 +79,10 @@ if(TARGET hycol_motorsim_drivers)
   target_link_libraries(test_motorsim PRIVATE hycol_motorsim_drivers hycol_gateway_hookquad hycol_gateway_solo12)
   hycol_add_test(test_simulated_bus loop test_simulated_bus.cpp)
   target_link_libraries(test_simulated_bus PRIVATE hycol_motorsim_drivers)
+  hycol_add_test(test_linux_vcan_cli loop test_linux_vcan_cli.cpp)
+  target_compile_definitions(test_linux_vcan_cli PRIVATE HYCOL_MOTORSIM_PATH="$<TARGET_FILE:hycol-motorsim>"
+    HYCOL_SOFTBOARD_PATH="$<TARGET_FILE:hycol-softboard>")
+  add_dependencies(test_linux_vcan_cli hycol-motorsim hycol-softboard)
 endif()
 # `hycol validate` (#9): the in-memory firmware model against the compiled one,
 # and the validation's counts.

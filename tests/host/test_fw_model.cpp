@@ -274,13 +274,17 @@ TEST(FwModelFloat, BadInputsAreRejectedCountedAndSafe) {
 // Each joint's clearance is the smallest d / d0 of the active pairs whose
 // Jacobian row involves it (recomputed here from the distances, the active
 // list and hycol_pair_jacobian_f32), 1 when none does; 0 after an error.
+// Its direction (away) is the sign of that pair's row entry.
 TEST(FwModelFloat, ClearanceIsTheClosestActivePairOfEachJoint) {
   const hycol::fw::GeneratedModel* g = hycol::fw::find_generated_model("hookquad");
   ASSERT_NE(g, nullptr);
   const hycol_model_f32& m = *g->float_tables;
   auto data = std::make_unique<hycol_data_f32>();
   hycol_data_f32_init(data.get());
-  for (int j = 0; j < HYCOL_MAX_JOINTS; ++j) EXPECT_EQ(data->clearance[j], 1.0f) << "before any evaluation";
+  for (int j = 0; j < HYCOL_MAX_JOINTS; ++j) {
+    EXPECT_EQ(data->clearance[j], 1.0f) << "before any evaluation";
+    EXPECT_EQ(data->away[j], 0.0f);
+  }
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<float> angle(-3.1f, 3.1f);
   std::vector<float> q(m.joint_count), v(m.joint_count, 0.0f), row(HYCOL_MAX_JOINTS);
@@ -288,17 +292,21 @@ TEST(FwModelFloat, ClearanceIsTheClosestActivePairOfEachJoint) {
   for (int s = 0; s < 2000; ++s) {
     for (float& x : q) x = angle(rng);
     ASSERT_EQ(hycol_evaluate_f32(&m, data.get(), q.data(), v.data()), HYCOL_OK);
-    std::vector<float> expected(m.joint_count, 1.0f);
+    std::vector<float> expected(m.joint_count, 1.0f), away(m.joint_count, 0.0f);
     for (int a = 0; a < data->active_count; ++a) {
       const uint32_t pair = data->active[a];
       const float d0 = pair < m.capsule_pair_count ? m.capsule_gains.d0 : m.joint_space_gains.d0;
       const float share = d0 > 0 ? std::clamp(data->distance[pair] / d0, 0.0f, 1.0f) : 0.0f;
       ASSERT_EQ(hycol_pair_jacobian_f32(&m, data.get(), pair, row.data()), HYCOL_OK);
-      for (int j = 0; j < m.joint_count; ++j)
-        if (row[static_cast<std::size_t>(j)] != 0.0f) expected[static_cast<std::size_t>(j)] = std::min(expected[static_cast<std::size_t>(j)], share);
+      for (std::size_t j = 0; j < m.joint_count; ++j)
+        if (row[j] != 0.0f && share < expected[j]) {
+          expected[j] = share;
+          away[j] = row[j] > 0.0f ? 1.0f : -1.0f;
+        }
     }
     for (int j = 0; j < m.joint_count; ++j) {
       EXPECT_FLOAT_EQ(data->clearance[j], expected[static_cast<std::size_t>(j)]) << "sample " << s << " joint " << j;
+      EXPECT_EQ(data->away[j], away[static_cast<std::size_t>(j)]) << "sample " << s << " joint " << j;
       const float c = data->clearance[j];
       partly += c > 0.0f && c < 1.0f;
       untouched += c == 1.0f;
@@ -308,7 +316,10 @@ TEST(FwModelFloat, ClearanceIsTheClosestActivePairOfEachJoint) {
   EXPECT_GT(untouched, 100);
   q[3] = std::numeric_limits<float>::quiet_NaN();
   ASSERT_EQ(hycol_evaluate_f32(&m, data.get(), q.data(), v.data()), HYCOL_ERROR_INPUT);
-  for (int j = 0; j < HYCOL_MAX_JOINTS; ++j) EXPECT_EQ(data->clearance[j], 0.0f) << "after an error";
+  for (int j = 0; j < HYCOL_MAX_JOINTS; ++j) {
+    EXPECT_EQ(data->clearance[j], 0.0f) << "after an error";
+    EXPECT_EQ(data->away[j], 0.0f);
+  }
 }
 
 // Damaged tables: a flipped parameter fails the CRC, a bad index the structure check.

@@ -321,28 +321,47 @@ TEST(Gateway, ArmedRelaysTheHostCommandPlusTheSafetyTorqueClamped) {
   EXPECT_GT(seen, 0);
 }
 
-TEST(Gateway, APullAgainstTheSafetyTorqueHasItsStiffnessScaledByTheClearance) {
-  // The crossed legs again; the controller pulls every joint with a safety
-  // torque against it (0.5 rad deeper), and the others along it. Relayed:
-  // kp · clearance (d / d0 of the joint's closest active pair) against, kp along.
+TEST(Gateway, APullIntoTheClosestPairHasItsStiffnessScaledByTheClearance) {
+  // Part way to the crossed legs; the controller pulls every joint that an active
+  // pair involves 0.5 rad into its closest pair (against data.away) or out
+  // of it, with kp 600 N·m/rad, beyond the MIT drive's 500. Relayed: into,
+  // the drive's 500 times the clearance (d / d0 of that pair); out of it and
+  // on the joints no active pair involves, the drive's 500 (its encoder's
+  // clamp).
+  // A pose part way to the crossed legs, where some joint's closest pair is
+  // active but still open (clearance between 0.2 and 0.9), so that the
+  // drive's limit on kp matters.
+  const float crossed[12] = {0, 1.2f, -1.0f, 0, 0, 0, 0, -1.3f, 1.9f, 0, 0, 0};
+  float pose[12] = {};
+  {
+    hycol_data_f32 probe;
+    hycol_data_f32_init(&probe);
+    const float zero[12] = {};
+    bool found = false;
+    for (int step = 1; step <= 100 && !found; ++step) {
+      for (int j = 0; j < 12; ++j) pose[j] = crossed[j] * static_cast<float>(step) / 100.0f;
+      ASSERT_EQ(hycol_evaluate_f32(&hycol_hookquad_f32, &probe, pose, zero), HYCOL_OK);
+      for (int j = 0; j < 12; ++j) found = found || (probe.clearance[j] > 0.2f && probe.clearance[j] < 0.9f);
+    }
+    ASSERT_TRUE(found) << "no pose between standing and crossed with a partly open pair";
+  }
   World w;
   arm(w);
-  const float crossed[12] = {0, 1.2f, -1.0f, 0, 0, 0, 0, -1.3f, 1.9f, 0, 0, 0};
   for (int j = 0; j < 12; ++j) {
-    w.q[j] = crossed[j];
-    w.host[j] = {crossed[j], 0, 10.0f, 0.1f, 0};
+    w.q[j] = pose[j];
+    w.host[j] = {pose[j], 0, 600.0f, 0.1f, 0};
   }
   w.run(30);
   ASSERT_TRUE(w.gw.model_evaluated);
-  bool against[12] = {};
+  bool into[12] = {};
   for (int j = 0; j < 12; ++j) {
-    const float t = w.gw.tau_safety[j];
-    against[j] = (j % 2 == 0) && std::abs(t) > 0.05f;  // even joints against, odd ones along
-    const float pull = t == 0.0f ? 0.0f : (against[j] ? -0.5f : 0.5f) * (t > 0 ? 1.0f : -1.0f);
-    w.host[j].q = crossed[j] + pull;
+    const float away = w.gw.data.away[j];
+    into[j] = (j % 2 == 0) && away != 0.0f;  // even joints into their pair, odd ones out of it
+    w.host[j].q = pose[j] + (into[j] ? -0.5f : 0.5f) * away;
   }
   w.run(4);  // the new commands read (a frame a tick)
-  int scaled = 0, kept = 0;
+  const float step = 500.0f / 4095.0f;
+  int scaled = 0, kept = 0, partly = 0;
   for (int k = 0; k < 30; ++k) {
     w.tick();
     ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
@@ -353,19 +372,23 @@ TEST(Gateway, APullAgainstTheSafetyTorqueHasItsStiffnessScaledByTheClearance) {
         if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE)) continue;
         const MitCommand c = decode_mit_command(mo->mit, f);
         const int j = mo->joint;
-        const float clearance = w.gw.data.clearance[j];
-        if (std::abs(w.gw.tau_safety[j]) <= 0.05f) continue;  // a sum of pairs near zero: its sign may turn
-        if (against[j]) {
-          ASSERT_LT(clearance, 1.0f) << "a joint with a safety torque has an active pair";
-          EXPECT_NEAR(c.kp, 10.0f * clearance, 500.0f / 4095.0f) << j;
-          ++scaled;
+        // Into its pair by the model's direction now (a joint on the pair's
+        // plane of symmetry, such as an HAA here, has a J entry near 0
+        // whose sign may turn between evaluations).
+        const float away = w.gw.data.away[j];
+        if ((w.host[j].q - w.gw.q_hat[j]) * away < 0.0f) {
+          ASSERT_LT(w.gw.data.clearance[j], 1.0f);
+          EXPECT_NEAR(c.kp, 500.0f * w.gw.data.clearance[j], step) << j;
+          scaled += into[j];
+          partly += into[j] && w.gw.data.clearance[j] > 0.05f;
         } else {
-          EXPECT_NEAR(c.kp, 10.0f, 500.0f / 4095.0f) << j;
-          ++kept;
+          EXPECT_NEAR(c.kp, 500.0f, step) << j;
+          kept += !into[j];
         }
       }
   }
-  EXPECT_GT(scaled, 0) << "no joint pulled against its safety torque";
+  EXPECT_GT(scaled, 0) << "no joint pulled into its pair";
+  EXPECT_GT(partly, 0) << "no joint scaled by a clearance above 0: the drive's kp limit untested";
   EXPECT_GT(kept, 0);
   // Safety off (the comparison run): no safety torque, no scaling.
   hycol_gw_set_safety_torque(&w.gw, false);
@@ -375,7 +398,7 @@ TEST(Gateway, APullAgainstTheSafetyTorqueHasItsStiffnessScaledByTheClearance) {
       for (const hycol_can_frame& f : w.last_sent[bus]) {
         const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
         if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE)) continue;
-        EXPECT_NEAR(decode_mit_command(mo->mit, f).kp, 10.0f, 500.0f / 4095.0f) << mo->joint;
+        EXPECT_NEAR(decode_mit_command(mo->mit, f).kp, 500.0f, step) << mo->joint;
       }
   }
 }

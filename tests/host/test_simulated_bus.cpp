@@ -60,6 +60,7 @@ TEST(SimulatedBus, OneFrameAtATimeEachAtTheEndOfItsBitTime) {
   EXPECT_DOUBLE_EQ(d[0].start_us, 135);  // back to back
   EXPECT_DOUBLE_EQ(d[0].end_us, 270);
   EXPECT_DOUBLE_EQ(bus.longest_wait_us(), 135);
+  EXPECT_EQ(bus.deepest_queue(), 1u);  // the second lost the first arbitration
   // An idle bus starts a frame when it is ready, not before.
   bus.queue(frame(7, 6), Side::Peer, 500);
   d = drain(bus, 1000);
@@ -115,7 +116,7 @@ TEST(SimulatedBus, CountsEachSidesBusyTime) {
   EXPECT_DOUBLE_EQ(bus.stats(Side::Gateway).busy_us, 100 * 135.0);
   EXPECT_DOUBLE_EQ(bus.stats(Side::Peer).busy_us, 100 * 115.0);
   EXPECT_DOUBLE_EQ(bus.longest_wait_us(), 0);  // never two at once
-  EXPECT_EQ(bus.deepest_queue(), 1u);
+  EXPECT_EQ(bus.deepest_queue(), 0u);
 }
 
 }  // namespace

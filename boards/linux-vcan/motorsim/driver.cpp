@@ -43,8 +43,8 @@ double SimulatedDriver::saturate(double tau) const {
 }
 
 double SimulatedDriver::joint_torque(std::uint64_t now_us, double q, double v) {
-  // The torque of a physics step may be asked at its start, before a command
-  // that arrives within it (the wire delivers between ticks): not stale.
+  // A command stamped later than now_us (a caller asking for an earlier
+  // time than its last delivery) is fresh, not a wrapped age.
   const std::uint64_t since = now_us > last_command_us_ ? now_us - last_command_us_ : 0;
   if (mode_ == Mode::Active) {
     if (motor_.protocol == HYCOL_GW_MIT && since > mit_timeout_us_) mode_ = Mode::Off;

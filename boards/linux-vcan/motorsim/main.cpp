@@ -246,6 +246,18 @@ int main(int argc, char** argv) {
     return fail("--urdf, --clock-out and --ack-in (in pairs) and a positive --ticks are required");
   const hycol_gw_config& config = *sm->config;
   const hycol_model_f32& fw = *sm->model;
+  const bool bridged = !bridge_arg.empty();
+  std::string controller_iface, gateway_iface;
+  if (bridged) {
+    const std::string host = config.buses[config.host_bus].name;
+    const std::size_t eq = bridge_arg.find('='), comma = bridge_arg.find(',');
+    if (eq == std::string::npos || comma == std::string::npos || comma < eq || bridge_arg.substr(0, eq) != host ||
+        comma == eq + 1 || comma + 1 == bridge_arg.size())
+      return fail("--bridge: expected " + host + "=CONTROLLER_IFACE,GATEWAY_IFACE (the host bus), got '" + bridge_arg +
+                  "'");
+    controller_iface = bridge_arg.substr(eq + 1, comma - eq - 1);
+    gateway_iface = bridge_arg.substr(comma + 1);
+  }
   BusPlan plan;
   if (!plan_path.empty()) {
     try {
@@ -310,19 +322,15 @@ int main(int argc, char** argv) {
   }
   socketcan_bus controller{};  // the host bus's controller side, with --bridge
   controller.fd = -1;
-  const bool bridged = !bridge_arg.empty();
   if (bridged) {
-    const std::string host = config.buses[config.host_bus].name;
-    const std::size_t eq = bridge_arg.find('='), comma = bridge_arg.find(',');
-    if (eq == std::string::npos || comma == std::string::npos || comma < eq || bridge_arg.substr(0, eq) != host)
-      return fail("--bridge: expected " + host + "=CONTROLLER_IFACE,GATEWAY_IFACE (the host bus), got '" + bridge_arg +
-                  "'");
-    const std::string controller_iface = bridge_arg.substr(eq + 1, comma - eq - 1);
-    const std::string gateway_iface = bridge_arg.substr(comma + 1);
     if (socketcan_open(&controller, controller_iface.c_str()) != 0)
       return fail("--bridge: cannot open the controller's interface '" + controller_iface + "'");
     if (socketcan_open(&buses[config.host_bus], gateway_iface.c_str()) != 0)
       return fail("--bridge: cannot open the gateway's interface '" + gateway_iface + "'");
+    const bool fd = config.buses[config.host_bus].fd != 0;
+    if (fd && !(controller.fd_frames && buses[config.host_bus].fd_frames))
+      return fail("--bridge: the host bus is CAN FD: '" + controller_iface + "' and '" + gateway_iface +
+                  "' both need MTU 72 (ip link set IFACE mtu 72)");
   }
   std::vector<SimulatedDriver> drivers;
   for (std::uint32_t k = 0; k < config.motor_count; ++k)
@@ -344,7 +352,7 @@ int main(int argc, char** argv) {
     std::fprintf(csv, "\n");
   }
 
-  std::uint64_t now = 0, replies = 0, commands = 0;
+  std::uint64_t now = 0, replies = 0, commands = 0, bridge_lost = 0;
   std::vector<double> tau(config.motor_count, 0.0);
   char line[128];
   for (unsigned long long tick = 0; tick < max_ticks; ++tick, now += config.tick_us) {
@@ -359,6 +367,13 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
+    // The drives' torques for this tick's step, from the commands that
+    // arrived before `now`.
+    for (SimulatedDriver& drv : drivers) {
+      const int j = drv.motor().joint;
+      tau[j] = drv.joint_torque(now, d->qpos[qpos[j]], d->qvel[dof[j]]);
+      d->qfrc_applied[dof[j]] = tau[j];
+    }
     // 2. On the wire until the next tick: what the soft-board sent this tick
     // is queued at `now`; each command reaches its drive at the end of its
     // bit time, and the drive's reply, queued then, reaches the soft-board at
@@ -371,7 +386,8 @@ int main(int argc, char** argv) {
       while (socketcan_receive(&controller, &f) == 1) wire.queue(f, Side::Peer, static_cast<double>(now));
       while (socketcan_receive(&gateway, &f) == 1) wire.queue(f, Side::Gateway, static_cast<double>(now));
       WireDelivery w;
-      while (wire.next(until, &w)) socketcan_send(w.sender == Side::Peer ? &gateway : &controller, &w.frame);
+      while (wire.next(until, &w))
+        if (socketcan_send(w.sender == Side::Peer ? &gateway : &controller, &w.frame) != 0) ++bridge_lost;
     }
     for (std::uint32_t b = 0; b < config.bus_count; ++b) {
       if (b == config.host_bus) continue;
@@ -397,12 +413,9 @@ int main(int argc, char** argv) {
         }
       }
     }
-    // 3. 100 µs of physics under the drives' torques.
-    for (SimulatedDriver& drv : drivers) {
-      const int j = drv.motor().joint;
-      tau[j] = drv.joint_torque(now, d->qpos[qpos[j]], d->qvel[dof[j]]);
-      d->qfrc_applied[dof[j]] = tau[j];
-    }
+    // 3. 100 µs of physics under the drives' torques, as their commands
+    // stood at `now`: a command that arrives within the step acts from the
+    // next one (at most a tick late, never early).
     mj_step(m, d);
     if (csv != nullptr && tick % 10 == 0) {
       std::fprintf(csv, "%" PRIu64, now);
@@ -433,6 +446,7 @@ int main(int argc, char** argv) {
     const auto planned = plan.bus_load.find(config.buses[b].name);
     if (planned != plan.bus_load.end())
       std::printf("; plan %.1f%%, budget %.1f%%", 100 * planned->second.first, 100 * planned->second.second);
+    if (b == config.host_bus) std::printf("; %" PRIu64 " frames not delivered", bridge_lost);
     std::printf("\n");
   }
   for (std::uint32_t k = 0; k < drivers.size(); ++k) {

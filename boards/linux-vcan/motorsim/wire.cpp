@@ -33,7 +33,6 @@ void SimulatedBus::queue(const hycol_can_frame& frame, Side sender, double ready
   w.key = arbitration_key(frame);
   w.order = next_order_++;
   waiting_.push_back(w);
-  deepest_queue_ = std::max(deepest_queue_, waiting_.size());
 }
 
 std::size_t SimulatedBus::pending(Side sender) const {
@@ -51,11 +50,14 @@ bool SimulatedBus::next(double until_us, WireDelivery* out) {
     if (start >= until_us) return false;
     // Arbitration among the frames ready when the bus goes idle.
     auto winner = waiting_.end();
+    std::size_t ready = 0;
     for (auto it = waiting_.begin(); it != waiting_.end(); ++it) {
       if (it->d.ready_us > start) continue;
+      ++ready;
       if (winner == waiting_.end() || it->key < winner->key || (it->key == winner->key && it->order < winner->order))
         winner = it;
     }
+    deepest_queue_ = std::max(deepest_queue_, ready - 1);  // the losers wait
     wire_ = winner->d;
     waiting_.erase(winner);
     wire_.start_us = start;

@@ -55,7 +55,9 @@ class SimulatedBus {
   };
   const SideStats& stats(Side side) const { return stats_[static_cast<int>(side)]; }
   double longest_wait_us() const { return longest_wait_us_; }  // ready to first bit
-  std::size_t deepest_queue() const { return deepest_queue_; }  // frames waiting at once, the one on the wire excluded
+  // Frames that lost an arbitration at once (ready and waiting while another
+  // took the bus): 0 when no frame ever waited for another.
+  std::size_t deepest_queue() const { return deepest_queue_; }
   std::size_t pending(Side sender) const;  // its frames queued or on the wire
 
   // The arbitration field's order: the 11-bit base identifier first, then a

@@ -122,7 +122,9 @@ static void csv_closest(FILE* f, const hycol_gateway* gw, uint32_t first, uint32
 static void csv_row(FILE* f, const hycol_gateway* gw, uint64_t now_us) {
   const hycol_model_f32* m = gw->model;
   fprintf(f, "%" PRIu64 ",%s", now_us, state_name(gw->state));
-  for (uint32_t j = 0; j < m->joint_count; ++j) fprintf(f, ",%.6f", (double)gw->tau_safety[j]);
+  /* As command_for sends it: none on a joint whose state is lost. */
+  for (uint32_t j = 0; j < m->joint_count; ++j)
+    fprintf(f, ",%.6f", gw->state_ok[j] ? (double)gw->tau_safety[j] : 0.0);
   if (gw->model_evaluated)
     fprintf(f, ",%u", (unsigned)gw->data.active_count);
   else

@@ -21,8 +21,9 @@
  *      data->active (telemetry: which pair tripped).
  *   5. Per joint, its clearance: the smallest d / d0 (clamped to [0, 1]; 0
  *      when d0 <= 0) of the active pairs whose J involves the joint, 1 when
- *      none does. The gateway scales down the relayed stiffness of a joint
- *      that pulls against its safety torque by it (docs/gateway.md).
+ *      none does, and the direction of that pair's J_j (away: the sign of
+ *      q_j that increases its distance). The gateway scales down the relayed
+ *      stiffness of a joint pulled into that pair by it (docs/gateway.md).
  *
  * Pair order: capsule pairs first (index 0..capsule_pair_count-1), then the
  * joint-space pairs; pair_names[] follows the same order ("LINK_A|LINK_B").
@@ -165,8 +166,10 @@ typedef struct {
                                                    hycol_pair_jacobian_f32 computes on demand) */
   float tau[HYCOL_MAX_JOINTS];              /* saturated safety torque, N·m */
   float q[HYCOL_MAX_JOINTS];                /* the joint positions of the last evaluation */
-  float clearance[HYCOL_MAX_JOINTS];        /* per joint, in [0, 1]: the smallest d / d0 of the active pairs
-                                               involving it; 1 when none does, 0 after an error */
+  float clearance[HYCOL_MAX_JOINTS];        /* per model joint, in [0, 1]: the smallest d / d0 of the active
+                                               pairs involving it; 1 when none does, 0 after an error */
+  float away[HYCOL_MAX_JOINTS];             /* per joint: +1 or -1, the sign of J_j of the pair giving its
+                                               clearance (moving q_j that way opens it); 0 when none */
   uint8_t active[HYCOL_MAX_PAIRS];          /* pair indices with d < d0, ascending */
   uint8_t active_count;
   uint32_t saturated;                       /* bit j: tau[j] was saturated */

@@ -109,6 +109,7 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
     k->tau_from_motor = d * g;
     k->kp_to_motor = mo->protocol == HYCOL_GW_MOTEUS ? TWO_PI / (g * g * mo->moteus_kp) : 1.0f / (g * g);
     k->kd_to_motor = mo->protocol == HYCOL_GW_MOTEUS ? TWO_PI / (g * g * mo->moteus_kd) : 1.0f / (g * g);
+    k->kp_max = (mo->protocol == HYCOL_GW_MOTEUS ? 1.0f : mo->mit.kp_max) / k->kp_to_motor;
     if (mo->protocol == HYCOL_GW_MOTEUS) (void)prepare_moteus(c, mo, &gw->moteus_command[m]); /* as the trial above */
   }
   gw->moteus_watchdog_s = moteus_watchdog_s(c);
@@ -298,7 +299,8 @@ static void evaluate_model(hycol_gateway* gw) {
   if (gw->all_seen && !gw->model_evaluated) fault(gw, HYCOL_GW_FAULT_MODEL);
   /* The model saturates its torques (finite, within HYCOL_TAU_MAX), and
    * command_for clamps the sum again: a copy, not a check per joint. */
-  if (gw->model_evaluated && !gw->safety_off)
+  gw->scale_stiffness = gw->model_evaluated && !gw->safety_off;
+  if (gw->scale_stiffness)
     memcpy(gw->tau_safety, gw->data.tau, joints * sizeof gw->tau_safety[0]);
   else
     memset(gw->tau_safety, 0, joints * sizeof gw->tau_safety[0]);
@@ -362,32 +364,35 @@ static joint_command command_for(const hycol_gateway* gw, uint32_t m) {
     out.stop = true;
     return out;
   }
-  if (!gw->state_ok[j]) {
-    /* Its replies are lost, not necessarily its commands: damping on the
-     * drive's own measurement (MIT kp 0; moteus "hold the current position")
-     * needs no state from the gateway, and slows a joint that a stop would
-     * let coast. No safety torque: the model's view of the joint is stale. */
-    out.q = gw->joint[j].q;
-    out.hold = true;
-    out.kd = c->kd_safe;
-    return out;
-  }
-  float tau = gw->tau_safety[j];
-  if (gw->state == HYCOL_GW_ARMED) {
+  const bool fresh = gw->state_ok[j];
+  float tau;
+  if (gw->state == HYCOL_GW_ARMED && fresh) {
     const hycol_host_joint_command h = hycol_host_joint_from_counts(&gw->command[HYCOL_HOST_COUNTS_PER_JOINT * j]);
     out.q = h.q;
     out.v = h.v;
     /* An additive safety torque cannot stop a PD pull stronger than what
-     * the torque limit leaves it: a pull against it has its stiffness
-     * scaled by the joint's clearance (d / d0 of its closest active pair),
-     * to none at contact (docs/gateway.md, "Stiffness near a collision"). */
-    out.kp = (h.q - gw->q_hat[j]) * gw->tau_safety[j] < 0.0f ? h.kp * gw->data.clearance[j] : h.kp;
+     * the torque limit leaves it: a pull into the joint's closest active
+     * pair has its stiffness (first limited to what the drive carries)
+     * scaled by the joint's clearance, d / d0, to none at contact
+     * (docs/gateway.md, "Stiffness near a collision"). */
+    float kp = h.kp;
+    if (gw->scale_stiffness && (h.q - gw->q_hat[j]) * gw->data.away[j] < 0.0f) {
+      const float kp_max = gw->factors[m].kp_max;
+      kp = (kp < kp_max ? kp : kp_max) * gw->data.clearance[j];
+    }
+    out.kp = kp;
     out.kd = h.kd;
-    tau += h.tau;
+    tau = gw->tau_safety[j] + h.tau;
   } else {
+    /* SAFE's damping, on the drive's own measurement (MIT kp 0; moteus
+     * "hold the current position"). Also for a joint whose replies are
+     * lost, not necessarily its commands: damping needs no state from the
+     * gateway and slows a joint that a stop would let coast; but no safety
+     * torque, the model's view of that joint being stale. */
     out.q = gw->joint[j].q;
     out.hold = true;
     out.kd = c->kd_safe;
+    tau = fresh ? gw->tau_safety[j] : 0.0f;
   }
   out.tau = is_finite(tau) ? clampf(tau, -mo->torque_limit, mo->torque_limit) : 0.0f;
   return out;

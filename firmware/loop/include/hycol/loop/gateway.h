@@ -90,6 +90,7 @@ typedef struct {
   float q_to_motor, q_from_motor;     /* positions and velocities */
   float tau_to_motor, tau_from_motor; /* torques */
   float kp_to_motor, kd_to_motor;     /* gains */
+  float kp_max;                       /* the largest joint-side kp the drive carries (MIT kp_max, moteus kp scale 1) */
 } hycol_gw_motor_factors;
 
 typedef struct {
@@ -118,6 +119,7 @@ typedef struct {
   float q_hat[HYCOL_MAX_JOINTS], v_hat[HYCOL_MAX_JOINTS];
   float tau_safety[HYCOL_MAX_JOINTS];
   bool model_evaluated; /* this tick: every joint had been heard from and the model ran */
+  bool scale_stiffness; /* this tick: the model ran and the safety torque is on (command_for's kp scaling) */
   bool safety_off;      /* hycol_gw_set_safety_torque(gw, false): τ_safety not added */
   float tau_sent[HYCOL_MAX_JOINTS];   /* joint side, last command sent */
   uint32_t next_send_us[HYCOL_GW_MAX_MOTORS]; /* when the motor's next command is due (low 32 bits) */
