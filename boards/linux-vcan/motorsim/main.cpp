@@ -39,6 +39,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <regex>
 #include <sstream>
 #include <cmath>
@@ -276,7 +277,10 @@ int main(int argc, char** argv) {
     return fail(e.what());
   }
   char error[1000] = "";
-  mjModel* m = mj_loadXML(load_path.c_str(), nullptr, error, sizeof error);
+  // Owned: every return below frees them (LeakSanitizer checks the error paths too).
+  const std::unique_ptr<mjModel, void (*)(mjModel*)> model(mj_loadXML(load_path.c_str(), nullptr, error, sizeof error),
+                                                           mj_deleteModel);
+  mjModel* m = model.get();
   if (!mesh_folder.empty()) std::filesystem::remove_all(mesh_folder);
   if (m == nullptr) return fail(urdf + ": MuJoCo cannot load it: " + error);
   m->opt.timestep = config.tick_us * 1e-6;
@@ -296,7 +300,8 @@ int main(int argc, char** argv) {
       }
     if (geoms == 0) return fail("--no-contact: body '" + body + "' has no geometry in MuJoCo's model");
   }
-  mjData* d = mj_makeData(m);
+  const std::unique_ptr<mjData, void (*)(mjData*)> data(mj_makeData(m), mj_deleteData);
+  mjData* d = data.get();
   std::vector<int> qpos(config.motor_count), dof(config.motor_count);
   for (std::uint32_t j = 0; j < config.motor_count; ++j) {
     const int id = mj_name2id(m, mjOBJ_JOINT, fw.joint_names[j]);
@@ -461,8 +466,6 @@ int main(int argc, char** argv) {
     std::printf(", q %.4f rad, v %.4f rad/s\n", d->qpos[qpos[j]], d->qvel[dof[j]]);
   }
   if (csv != nullptr) std::fclose(csv);
-  mj_deleteData(d);
-  mj_deleteModel(m);
   for (socketcan_bus& b : buses) socketcan_close(&b);
   socketcan_close(&controller);
   return 0;
