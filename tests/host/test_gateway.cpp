@@ -203,6 +203,29 @@ struct World {
   void run(int ticks) {
     for (int k = 0; k < ticks; ++k) tick();
   }
+
+  // The MIT commands of the last tick, decoded, with their motors; the
+  // enter-motor-mode frames left out. A frame to no motor, or a stop (exit
+  // motor mode), is a test failure: every caller expects commands.
+  struct Sent {
+    const hycol_gw_motor* motor;
+    MitCommand c;
+  };
+  std::vector<Sent> sent_commands() const {
+    std::vector<Sent> out;
+    for (uint8_t bus = 0; bus < 2; ++bus)
+      for (const hycol_can_frame& f : last_sent[bus]) {
+        const hycol_gw_motor* mo = motor_for(bus, static_cast<uint8_t>(f.id));
+        if (mo == nullptr) {
+          ADD_FAILURE() << "a frame to no motor: bus " << int(bus) << " id " << f.id;
+          continue;
+        }
+        EXPECT_FALSE(is_special(f, HYCOL_MIT_EXIT_MOTOR_MODE)) << "joint " << mo->joint << ": stopped";
+        if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE) || is_special(f, HYCOL_MIT_EXIT_MOTOR_MODE)) continue;
+        out.push_back({mo, decode_mit_command(mo->mit, f)});
+      }
+    return out;
+  }
 };
 
 // A standing pose of the bundled robot: far from every collision.
@@ -300,24 +323,19 @@ TEST(Gateway, ArmedRelaysTheHostCommandPlusTheSafetyTorqueClamped) {
   w.run(20);
   ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
   int seen = 0;
-  for (uint8_t bus = 0; bus < 2; ++bus)
-    for (const hycol_can_frame& f : w.last_sent[bus]) {
-      const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
-      ASSERT_NE(mo, nullptr);
-      if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE)) continue;
-      const MitCommand c = decode_mit_command(mo->mit, f);
-      const int j = mo->joint;
-      const float d = mo->direction;
-      const float step_p = 25.0f / 65535.0f, step_v = 130.0f / 4095.0f, step_t = 36.0f / 4095.0f;
-      EXPECT_NEAR(c.p, d * w.host[j].q, 1.01f * step_p) << j;
-      EXPECT_NEAR(c.v, d * w.host[j].v, 1.01f * step_v) << j;
-      EXPECT_NEAR(c.kp, 20.0f, 500.0f / 4095.0f) << j;
-      EXPECT_NEAR(c.kd, 0.3f, 5.0f / 4095.0f) << j;
-      const float expected = std::min(5.0f, std::max(-5.0f, w.host[j].tau + w.gw.tau_safety[j]));
-      EXPECT_NEAR(c.t, d * expected, 1.01f * step_t) << j;
-      EXPECT_LE(std::abs(c.t), 5.0f + step_t) << j;
-      ++seen;
-    }
+  for (const auto& [mo, c] : w.sent_commands()) {
+    const int j = mo->joint;
+    const float d = mo->direction;
+    const float step_p = 25.0f / 65535.0f, step_v = 130.0f / 4095.0f, step_t = 36.0f / 4095.0f;
+    EXPECT_NEAR(c.p, d * w.host[j].q, 1.01f * step_p) << j;
+    EXPECT_NEAR(c.v, d * w.host[j].v, 1.01f * step_v) << j;
+    EXPECT_NEAR(c.kp, 20.0f, 500.0f / 4095.0f) << j;
+    EXPECT_NEAR(c.kd, 0.3f, 5.0f / 4095.0f) << j;
+    const float expected = std::min(5.0f, std::max(-5.0f, w.host[j].tau + w.gw.tau_safety[j]));
+    EXPECT_NEAR(c.t, d * expected, 1.01f * step_t) << j;
+    EXPECT_LE(std::abs(c.t), 5.0f + step_t) << j;
+    ++seen;
+  }
   EXPECT_GT(seen, 0);
 }
 
@@ -365,27 +383,22 @@ TEST(Gateway, APullIntoTheClosestPairHasItsStiffnessScaledByTheClearance) {
   for (int k = 0; k < 30; ++k) {
     w.tick();
     ASSERT_EQ(w.gw.state, HYCOL_GW_ARMED);
-    for (uint8_t bus = 0; bus < 2; ++bus)
-      for (const hycol_can_frame& f : w.last_sent[bus]) {
-        const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
-        ASSERT_NE(mo, nullptr);
-        if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE)) continue;
-        const MitCommand c = decode_mit_command(mo->mit, f);
-        const int j = mo->joint;
-        // Into its pair by the model's direction now (a joint on the pair's
-        // plane of symmetry, such as an HAA here, has a J entry near 0
-        // whose sign may turn between evaluations).
-        const float away = w.gw.data.away[j];
-        if ((w.host[j].q - w.gw.q_hat[j]) * away < 0.0f) {
-          ASSERT_LT(w.gw.data.clearance[j], 1.0f);
-          EXPECT_NEAR(c.kp, 500.0f * w.gw.data.clearance[j], step) << j;
-          scaled += into[j];
-          partly += into[j] && w.gw.data.clearance[j] > 0.05f;
-        } else {
-          EXPECT_NEAR(c.kp, 500.0f, step) << j;
-          kept += !into[j];
-        }
+    for (const auto& [mo, c] : w.sent_commands()) {
+      const int j = mo->joint;
+      // Into its pair by the model's direction now (a joint on the pair's
+      // plane of symmetry, such as an HAA here, has a J entry near 0
+      // whose sign may turn between evaluations).
+      const float away = w.gw.data.away[j];
+      if ((w.host[j].q - w.gw.q_hat[j]) * away < 0.0f) {
+        ASSERT_LT(w.gw.data.clearance[j], 1.0f);
+        EXPECT_NEAR(c.kp, 500.0f * w.gw.data.clearance[j], step) << j;
+        scaled += into[j];
+        partly += into[j] && w.gw.data.clearance[j] > 0.05f;
+      } else {
+        EXPECT_NEAR(c.kp, 500.0f, step) << j;
+        kept += !into[j];
       }
+    }
   }
   EXPECT_GT(scaled, 0) << "no joint pulled into its pair";
   EXPECT_GT(partly, 0) << "no joint scaled by a clearance above 0: the drive's kp limit untested";
@@ -394,12 +407,9 @@ TEST(Gateway, APullIntoTheClosestPairHasItsStiffnessScaledByTheClearance) {
   hycol_gw_set_safety_torque(&w.gw, false);
   for (int k = 0; k < 30; ++k) {
     w.tick();
-    for (uint8_t bus = 0; bus < 2; ++bus)
-      for (const hycol_can_frame& f : w.last_sent[bus]) {
-        const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
-        if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE)) continue;
-        EXPECT_NEAR(decode_mit_command(mo->mit, f).kp, 500.0f, step) << mo->joint;
-      }
+    for (const auto& [mo, c] : w.sent_commands()) {
+      EXPECT_NEAR(c.kp, 500.0f, step) << mo->joint;
+    }
   }
 }
 
@@ -430,16 +440,12 @@ TEST(Gateway, HostTimeoutGoesSafeWithDampingAndSafetyTorque) {
   EXPECT_TRUE(w.board.fault_led);
   w.run(10);
   int damping = 0;
-  for (uint8_t bus = 0; bus < 2; ++bus)
-    for (const hycol_can_frame& f : w.last_sent[bus]) {
-      const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
-      ASSERT_FALSE(is_special(f, HYCOL_MIT_EXIT_MOTOR_MODE)) << "states are valid: damping, not stop";
-      const MitCommand c = decode_mit_command(mo->mit, f);
-      EXPECT_NEAR(c.kp, 0.0f, 1e-6f);
-      EXPECT_NEAR(c.kd, 0.5f, 5.0f / 4095.0f);
-      EXPECT_NEAR(c.t, mo->direction * w.gw.tau_safety[mo->joint], 36.0f / 4095.0f);
-      ++damping;
-    }
+  for (const auto& [mo, c] : w.sent_commands()) {
+    EXPECT_NEAR(c.kp, 0.0f, 1e-6f);
+    EXPECT_NEAR(c.kd, 0.5f, 5.0f / 4095.0f);
+    EXPECT_NEAR(c.t, mo->direction * w.gw.tau_safety[mo->joint], 36.0f / 4095.0f);
+    ++damping;
+  }
   EXPECT_GT(damping, 0);
 }
 
@@ -457,23 +463,17 @@ TEST(Gateway, LostDriverIsDampedWithoutSafetyTorqueTheOthersWithIt) {
   int lost = 0, others = 0;
   for (int k = 0; k < 40; ++k) {  // two periods: every motor commanded twice
     w.tick();
-    for (uint8_t bus = 0; bus < 2; ++bus)
-      for (const hycol_can_frame& f : w.last_sent[bus]) {
-        const hycol_gw_motor* mo = w.motor_for(bus, static_cast<uint8_t>(f.id));
-        ASSERT_NE(mo, nullptr);
-        ASSERT_FALSE(is_special(f, HYCOL_MIT_EXIT_MOTOR_MODE)) << "joint " << mo->joint << ": damped, not stopped";
-        if (is_special(f, HYCOL_MIT_ENTER_MOTOR_MODE)) continue;
-        const MitCommand c = decode_mit_command(mo->mit, f);
-        EXPECT_NEAR(c.kp, 0.0f, 1e-6f);
-        EXPECT_NEAR(c.kd, w.config.kd_safe, 5.0f / 4095.0f);
-        if (mo->joint == 3) {
-          EXPECT_NEAR(c.t, 0.0f, 36.0f / 4095.0f) << "no safety torque on the stale joint";
-          ++lost;
-        } else {
-          EXPECT_NEAR(c.t, mo->direction * w.gw.tau_safety[mo->joint], 36.0f / 4095.0f);
-          ++others;
-        }
+    for (const auto& [mo, c] : w.sent_commands()) {
+      EXPECT_NEAR(c.kp, 0.0f, 1e-6f);
+      EXPECT_NEAR(c.kd, w.config.kd_safe, 5.0f / 4095.0f);
+      if (mo->joint == 3) {
+        EXPECT_NEAR(c.t, 0.0f, 36.0f / 4095.0f) << "no safety torque on the stale joint";
+        ++lost;
+      } else {
+        EXPECT_NEAR(c.t, mo->direction * w.gw.tau_safety[mo->joint], 36.0f / 4095.0f);
+        ++others;
       }
+    }
   }
   EXPECT_GE(lost, 1);
   EXPECT_GE(others, 11);

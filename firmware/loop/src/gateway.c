@@ -299,8 +299,7 @@ static void evaluate_model(hycol_gateway* gw) {
   if (gw->all_seen && !gw->model_evaluated) fault(gw, HYCOL_GW_FAULT_MODEL);
   /* The model saturates its torques (finite, within HYCOL_TAU_MAX), and
    * command_for clamps the sum again: a copy, not a check per joint. */
-  gw->scale_stiffness = gw->model_evaluated && !gw->safety_off;
-  if (gw->scale_stiffness)
+  if (gw->model_evaluated && !gw->safety_off)
     memcpy(gw->tau_safety, gw->data.tau, joints * sizeof gw->tau_safety[0]);
   else
     memset(gw->tau_safety, 0, joints * sizeof gw->tau_safety[0]);
@@ -376,7 +375,7 @@ static joint_command command_for(const hycol_gateway* gw, uint32_t m) {
      * scaled by the joint's clearance, d / d0, to none at contact
      * (docs/gateway.md, "Stiffness near a collision"). */
     float kp = h.kp;
-    if (gw->scale_stiffness && (h.q - gw->q_hat[j]) * gw->data.away[j] < 0.0f) {
+    if (gw->model_evaluated && !gw->safety_off && (h.q - gw->q_hat[j]) * gw->data.away[j] < 0.0f) {
       const float kp_max = gw->factors[m].kp_max;
       kp = (kp < kp_max ? kp : kp_max) * gw->data.clearance[j];
     }

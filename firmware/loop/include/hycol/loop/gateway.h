@@ -119,7 +119,6 @@ typedef struct {
   float q_hat[HYCOL_MAX_JOINTS], v_hat[HYCOL_MAX_JOINTS];
   float tau_safety[HYCOL_MAX_JOINTS];
   bool model_evaluated; /* this tick: every joint had been heard from and the model ran */
-  bool scale_stiffness; /* this tick: the model ran and the safety torque is on (command_for's kp scaling) */
   bool safety_off;      /* hycol_gw_set_safety_torque(gw, false): τ_safety not added */
   float tau_sent[HYCOL_MAX_JOINTS];   /* joint side, last command sent */
   uint32_t next_send_us[HYCOL_GW_MAX_MOTORS]; /* when the motor's next command is due (low 32 bits) */
