@@ -22,16 +22,27 @@ if(HYCOL_BUILD_HOST)
   if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
     add_subdirectory(boards/linux-vcan)
   endif()
+  # The STM32G474's driver logic, host-tested (tests/host/test_stm32g474).
+  add_subdirectory(boards/stm32g474)
   if(HYCOL_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
   endif()
 else()
-  # Cross build for Cortex-M (presets cortex-m4f / cortex-m3, toolchain
-  # cmake/arm-none-eabi.cmake): the firmware library, the QEMU board and the
-  # golden-vector runners of the generated models, run by ctest under QEMU.
+  # Cross build for Cortex-M (toolchain cmake/arm-none-eabi.cmake), one
+  # board per build: the QEMU board (presets cortex-m4f / cortex-m3: the
+  # firmware library, the golden-vector runners of the generated models, run
+  # by ctest under QEMU) or the STM32G474 (preset stm32g474: the images).
+  set(HYCOL_BOARD qemu-mps2 CACHE STRING "The cross build's board: qemu-mps2 or stm32g474")
+  set_property(CACHE HYCOL_BOARD PROPERTY STRINGS qemu-mps2 stm32g474)
   enable_testing()
   add_subdirectory(firmware)
+  if(HYCOL_BOARD STREQUAL "stm32g474")
+    add_subdirectory(boards/stm32g474)
+    return()
+  elseif(NOT HYCOL_BOARD STREQUAL "qemu-mps2")
+    message(FATAL_ERROR "HYCOL_BOARD: ${HYCOL_BOARD} is neither qemu-mps2 nor stm32g474")
+  endif()
   add_subdirectory(boards/qemu-mps2)
 endif()
 # Golden vectors (docs/cortex-m.md): the generated models' libraries, the

@@ -90,3 +90,12 @@ hycol_add_test(test_validate validate test_validate.cpp)
 target_link_libraries(test_validate PRIVATE hycol_fw_models)
 hycol_add_test(test_generate generate test_generate.cpp test_generated_c.cpp)
 target_link_libraries(test_generate PRIVATE hycol_fw_models)
+
+# The STM32G474 board's driver logic (boards/stm32g474): FDCAN bit timing,
+# message RAM, filters and elements, the driver on a register block in
+# memory, the clock tree. Plain C against the reference manual's values: no
+# host library needed.
+add_executable(test_stm32g474 test_stm32g474_fdcan_timing.cpp test_stm32g474_fdcan_message_ram.cpp
+  test_stm32g474_fdcan.cpp test_stm32g474_clock_tree.cpp)
+target_link_libraries(test_stm32g474 PRIVATE hycol_stm32g474_drivers hycol_warnings GTest::gtest_main)
+gtest_discover_tests(test_stm32g474 TEST_PREFIX "test_stm32g474." PROPERTIES LABELS board DISCOVERY_TIMEOUT 60)
