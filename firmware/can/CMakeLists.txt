@@ -2,7 +2,7 @@
 # mode (mini-cheetah / CubeMars AK) and the moteus CAN-FD register protocol.
 # Built for the host (tests/host/test_can_codecs.cpp) and, unchanged, by the
 # Cortex-M presets.
-add_library(hycol_fw_can STATIC src/mit.c src/moteus.c)
+add_library(hycol_fw_can STATIC src/mit.c src/moteus.c src/slcan.c)
 target_include_directories(hycol_fw_can PUBLIC include)
 set_target_properties(hycol_fw_can PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(hycol_fw_can PRIVATE -pedantic -Wall -Wextra -Wconversion -Wdouble-promotion -Werror)

@@ -50,7 +50,7 @@ add_dependencies(test_fw_model hycol-fw-eval)
 hycol_add_test(test_determinism determinism test_det_math.cpp test_levenberg_marquardt.cpp)
 hycol_add_test(test_reproducibility reproducibility test_reproducibility.cpp)
 # The gateway's driver codecs (firmware/can): golden vectors (label loop, #7).
-hycol_add_test(test_can loop test_can_codecs.cpp)
+hycol_add_test(test_can loop test_can_codecs.cpp test_can_slcan.cpp)
 target_link_libraries(test_can PRIVATE hycol_fw_can)
 # The can: section and `hycol busplan`: frame bits, bus plans, refusals (label loop, #7).
 hycol_add_test(test_busplan loop test_busplan.cpp)
