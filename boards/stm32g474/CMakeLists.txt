@@ -35,6 +35,9 @@ target_link_libraries(hycol_stm32g474_hardware PUBLIC hycol_stm32g474_drivers hy
 target_compile_definitions(hycol_stm32g474_hardware PRIVATE HYCOL_STM32G474_HSE_HZ=${HYCOL_STM32G474_HSE_HZ}u)
 set_target_properties(hycol_stm32g474_hardware PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(hycol_stm32g474_hardware PRIVATE -pedantic -Wall -Wextra -Wconversion -Wdouble-promotion -Werror)
+# The reset handler's copy loops must stay loops: memcpy and memset are in
+# CCM SRAM, which they fill (check_startup.cmake checks the result).
+set_source_files_properties(src/startup.c PROPERTIES COMPILE_OPTIONS -fno-tree-loop-distribute-patterns)
 
 include(HycolGenerated)
 hycol_generated_models(stm32g474_models)
@@ -58,6 +61,8 @@ foreach(name IN LISTS stm32g474_models)
   add_custom_command(TARGET ${image} POST_BUILD
     COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${image}> $<TARGET_FILE_DIR:${image}>/${image}.bin
     COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:${image}> $<TARGET_FILE_DIR:${image}>/${image}.hex
+    COMMAND ${CMAKE_COMMAND} "-DOBJDUMP=${CMAKE_OBJDUMP}" "-DELF=$<TARGET_FILE:${image}>"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/check_startup.cmake"
     COMMAND ${CMAKE_COMMAND} "-DSIZE=${CMAKE_SIZE}" "-DELF=$<TARGET_FILE:${image}>" "-DNAME=${name}"
       "-DFLASH_LIMIT=${HYCOL_STM32G474_FLASH_BYTES}" "-DRAM_LIMIT=${HYCOL_STM32G474_RAM_BYTES}"
       "-DOUT=$<TARGET_FILE_DIR:${image}>/${image}.size.txt" -P "${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake"

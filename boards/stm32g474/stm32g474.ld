@@ -40,7 +40,6 @@ SECTIONS
     *can_board.c.obj(.text .text.*)
     *timers.c.obj(.text .text.*)
     *watchdog.c.obj(.text .text.*)
-    *gpio.c.obj(.text .text.*)
     /* what the hot path calls in the toolchain's libraries: libm's sinf and
      * cosf, libgcc's 64-bit division, newlib's memcpy and memset */
     *libm.a:*(.text .text.*)

@@ -23,7 +23,8 @@ uint32_t stm32g474_can_board_start(stm32g474_can_board* can, const stm32g474_boa
   can->board = board;
   can->bus_count = config->bus_count <= STM32G474_FDCAN_COUNT ? config->bus_count : (uint8_t)STM32G474_FDCAN_COUNT;
   can->fd_refused = false;
-  can->last_micros = stm32g474_micros32();
+  can->not_armed = true;
+  can->last_micros = 0u; /* TIM2 starts counting from 0 after the buses (main.c) */
   can->micros_high = 0u;
   RCC_APB1ENR1 |= RCC_APB1ENR1_FDCANEN;
   (void)RCC_APB1ENR1;
@@ -84,8 +85,8 @@ static void board_watchdog_kick(void* context) {
 }
 
 static void board_fault_output(void* context, bool on) {
-  const stm32g474_can_board* can = context;
-  if (!can->fd_refused) stm32g474_led_set(can->board, on); /* the fallback's blink wins (main.c) */
+  stm32g474_can_board* can = context;
+  can->not_armed = on; /* main.c's tick turns it into the LED's pattern */
 }
 
 hycol_board stm32g474_can_board_interface(stm32g474_can_board* can) {

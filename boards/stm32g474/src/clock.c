@@ -22,15 +22,22 @@ static bool hse_start(void) {
   return false;
 }
 
+/* The tree of one plan; the core still runs on HSI16 when it fails. */
+static int32_t clock_apply(const stm32g474_clock_plan* plan);
+
 int32_t stm32g474_clock_start(uint32_t hse_hz, stm32g474_clock_plan* plan) {
   const uint32_t target = STM32G474_SYSCLK_MAX_HZ;
-  int32_t planned = STM32G474_CLOCK_ERR_INPUT;
-  if (hse_hz != 0u && hse_start()) planned = stm32g474_clock_plan_for(STM32G474_CLOCK_HSE, hse_hz, target, target, plan);
-  if (planned != STM32G474_CLOCK_OK) {
-    RCC_CR &= ~RCC_CR_HSEON;
-    planned = stm32g474_clock_plan_for(STM32G474_CLOCK_HSI16, STM32G474_HSI16_HZ, target, target, plan);
-    if (planned != STM32G474_CLOCK_OK) return planned;
+  if (hse_hz != 0u && hse_start()) {
+    if (stm32g474_clock_plan_for(STM32G474_CLOCK_HSE, hse_hz, target, target, plan) == STM32G474_CLOCK_OK &&
+        clock_apply(plan) == STM32G474_CLOCK_OK)
+      return STM32G474_CLOCK_OK;
+    RCC_CR &= ~RCC_CR_HSEON; /* a crystal the PLL does not lock on is no better than none */
   }
+  const int32_t planned = stm32g474_clock_plan_for(STM32G474_CLOCK_HSI16, STM32G474_HSI16_HZ, target, target, plan);
+  return planned != STM32G474_CLOCK_OK ? planned : clock_apply(plan);
+}
+
+static int32_t clock_apply(const stm32g474_clock_plan* plan) {
 
   /* Range 1 boost before the frequency rises (PWR_CR5 R1MODE = 0). */
   RCC_APB1ENR1 |= RCC_APB1ENR1_PWREN;
@@ -53,8 +60,8 @@ int32_t stm32g474_clock_start(uint32_t hse_hz, stm32g474_clock_plan* plan) {
   /* Above 80 MHz the switch goes through HCLK / 2 for at least 1 µs. APB1
    * and APB2 at / 1: the FDCAN's time quantum clock must not exceed its APB
    * clock. */
-  RCC_CFGR = (RCC_CFGR & ~(RCC_CFGR_HPRE_MASK | RCC_CFGR_PPRE_MASK | RCC_CFGR_SW_MASK)) | RCC_CFGR_HPRE_DIV2 |
-             RCC_CFGR_SW_PLL;
+  RCC_CFGR = (RCC_CFGR & ~(RCC_CFGR_HPRE_MASK | RCC_CFGR_PPRE_MASK)) | RCC_CFGR_HPRE_DIV2;
+  RCC_CFGR = (RCC_CFGR & ~RCC_CFGR_SW_MASK) | RCC_CFGR_SW_PLL;
   if (!wait_set(&RCC_CFGR, RCC_CFGR_SW_MASK << RCC_CFGR_SWS_SHIFT, RCC_CFGR_SW_PLL << RCC_CFGR_SWS_SHIFT,
                 READY_POLLS))
     return STM32G474_CLOCK_ERR_UNREACHABLE;

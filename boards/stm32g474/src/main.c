@@ -11,19 +11,25 @@
 #include "stm32g474/hardware.h"
 #include "stm32g474/regs.h"
 
-/* Five ms without a tick resets the board: fifty missed ticks, well inside
- * the drives' own timeouts (moteus: four reply timeouts). */
+/* The watchdog: generous while the clock tree starts (the crystal may take
+ * ~20 ms), then five ms without a tick resets the board: fifty missed
+ * ticks, well inside the drives' own timeouts (moteus: four reply
+ * timeouts). */
+#define WATCHDOG_START_MS 200u
 #define WATCHDOG_TIMEOUT_MS 5u
-/* The LED blinks (5 Hz) when an FD bus was refused on the HSI16 fallback,
- * and shows the gateway's state otherwise (on while not ARMED). */
-#define FALLBACK_BLINK_TICKS 1000u
+/* The LED (docs/flashing.md): a 1 Hz heartbeat while ARMED, steady on while
+ * not armed, 5 Hz when an FD bus was refused on the HSI16 fallback. A LED
+ * that stops changing while armed is a stopped loop. */
+#define HEARTBEAT_TOGGLE_TICKS 5000u
+#define FALLBACK_TOGGLE_TICKS 1000u
 
 static hycol_gateway gateway;
 static stm32g474_can_board can;
 static hycol_board board;
-static uint32_t blink_ticks;
-static bool blink_on;
+static uint32_t led_ticks;
+static bool led_on;
 
+/* The watchdog resets the board from here (docs/flashing.md). */
 static void halt_with_fault(void) {
   stm32g474_led_set(&stm32g474_board, true);
   for (;;) {
@@ -31,8 +37,10 @@ static void halt_with_fault(void) {
 }
 
 int main(void) {
+  stm32g474_watchdog_start(WATCHDOG_START_MS);
   stm32g474_clock_plan clock;
   stm32g474_gpio_start(&stm32g474_board);
+  stm32g474_led_set(&stm32g474_board, true);
   if (stm32g474_clock_start(stm32g474_board.hse_hz, &clock) != STM32G474_CLOCK_OK) halt_with_fault();
   (void)stm32g474_reset_was_watchdog();
   if (hycol_gw_init(&gateway, &HYCOL_IMAGE_CONFIG, &HYCOL_IMAGE_MODEL) != 0) halt_with_fault();
@@ -51,9 +59,16 @@ __attribute__((section(".ccmram"))) void TIM6_DAC_IRQHandler(void) {
   TIM_SR(TIM6_BASE) = 0u; /* UIF is cleared by writing 0 */
   hycol_gw_tick(&gateway, &board);
   stm32g474_can_board_poll(&can);
-  if (can.fd_refused && ++blink_ticks >= FALLBACK_BLINK_TICKS) {
-    blink_ticks = 0u;
-    blink_on = !blink_on;
-    stm32g474_led_set(&stm32g474_board, blink_on);
+  const uint32_t toggle = can.fd_refused ? FALLBACK_TOGGLE_TICKS : HEARTBEAT_TOGGLE_TICKS;
+  if (!can.fd_refused && can.not_armed) {
+    led_ticks = 0u;
+    if (!led_on) {
+      led_on = true;
+      stm32g474_led_set(&stm32g474_board, true);
+    }
+  } else if (++led_ticks >= toggle) {
+    led_ticks = 0u;
+    led_on = !led_on;
+    stm32g474_led_set(&stm32g474_board, led_on);
   }
 }

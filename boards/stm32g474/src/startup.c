@@ -21,6 +21,10 @@ void Reset_Handler(void);
 void Fault_Handler(void);
 void TIM6_DAC_IRQHandler(void); /* src/main.c: the loop's tick */
 
+/* The copies run before CCM SRAM holds anything, so they must not become
+ * calls to memcpy / memset, which live there: this file is built with
+ * -fno-tree-loop-distribute-patterns, and the build checks Reset_Handler's
+ * code for any branch into CCM SRAM (check_startup.cmake). */
 static void copy_words(uint32_t* dst, const uint32_t* end, const uint32_t* src) {
   while (dst < end) *dst++ = *src++;
 }
@@ -40,13 +44,16 @@ __attribute__((noreturn, used)) void Reset_Handler(void) {
   Fault_Handler(); /* main does not return */
 }
 
-/* Any fault or unexpected interrupt: the LED on and the core held, so the
- * watchdog (started by main) resets the board within its timeout; the
- * drives meanwhile see no command and the board boots into SAFE
- * (docs/flashing.md, "What the LED says"). */
+/* Any fault or unexpected interrupt: the LED on, the core held, and the
+ * watchdog (started first thing in main) resets the board; the drives
+ * meanwhile see no command and the board boots into SAFE (docs/flashing.md,
+ * "What the LED says"). Registers only, from flash: the fault may be in the
+ * code CCM SRAM holds, or come before it is copied. */
 __attribute__((noreturn, used)) void Fault_Handler(void) {
   __asm__ volatile("cpsid i" ::: "memory");
-  stm32g474_led_set(&stm32g474_board, true);
+  const stm32g474_pin* led = &stm32g474_board.fault_led;
+  const uint32_t bit = 1u << led->pin;
+  GPIO_BSRR(led->port) = stm32g474_board.fault_led_active_high ? bit : bit << 16;
   for (;;) {
   }
 }

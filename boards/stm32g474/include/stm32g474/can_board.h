@@ -27,6 +27,7 @@ typedef struct {
   uint32_t last_micros; /* the 32-bit timer extended to 64 bits on every read */
   uint64_t micros_high;
   bool fd_refused; /* an FD bus left off: the clock is not FD capable */
+  bool not_armed;  /* the gateway's fault output: on while not ARMED */
 } stm32g474_can_board;
 
 /* Starts every configured bus on its controller. The configuration must
