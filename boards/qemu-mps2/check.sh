@@ -34,6 +34,13 @@ cmake --build "$host_build" --target hycol-fw-golden >/dev/null || { echo "check
 mkdir -p "$golden_dir"
 say "golden vectors -> $golden_dir"
 "$gen" --out "$golden_dir" --count "$count" || { echo "check.sh: hycol-fw-golden failed" >&2; exit 1; }
+# The fixed-point loop's run on the host: the CRC the Cortex-M3 run must match.
+cmake --build "$host_build" --target hycol-fw-gateway-golden >/dev/null ||
+  { echo "check.sh: cannot build hycol-fw-gateway-golden in $host_build" >&2; exit 1; }
+for exe in "$host_build"/tests/qemu/hycol-fw-gateway-golden-*; do
+  name=${exe##*/hycol-fw-gateway-golden-}
+  "$exe" "$golden_dir/golden_gateway_$name.h" || { echo "check.sh: $exe failed" >&2; exit 1; }
+done
 
 cd "$root"
 status=0

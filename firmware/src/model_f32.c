@@ -503,7 +503,7 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
       const uint32_t jk = row.joint[k];
       const float jv = row.value[k];
       tau[jk] += jv * force;
-      if (jv != 0.0f && share < clearance[jk]) {
+      if (fabsf(jv) > HYCOL_CLEARANCE_MIN_JACOBIAN && share < clearance[jk]) {
         clearance[jk] = share;
         away[jk] = jv > 0.0f ? 1.0f : -1.0f;
       }

@@ -336,7 +336,9 @@ int32_t hycol_model_q_check(const hycol_model_q* m) {
 }
 
 void hycol_data_q_init(hycol_data_q* data) {
-  if (data != 0) memset(data, 0, sizeof *data);
+  if (data == 0) return;
+  memset(data, 0, sizeof *data);
+  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) data->clearance[j] = 1 << 30; /* as the float data: no pair near */
 }
 
 /* ------------------------------------------------------------ geometry */
@@ -689,11 +691,24 @@ int32_t hycol_pair_jacobian_q(const hycol_model_q* m, const hycol_data_q* d, uin
 /* ------------------------------------------------------------ evaluation */
 
 static int32_t fail(hycol_data_q* d, int32_t code) {
-  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) d->tau[j] = 0;
+  for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) {
+    d->tau[j] = 0;
+    d->clearance[j] = 0;
+    d->away[j] = 0;
+  }
   d->active_count = 0u;
   d->saturated = 0u;
   d->faults[-code] += 1u;
   return code;
+}
+
+/* The clearance of hycol_data_f32: d / d0 clamped into [0, 1], in Q30. */
+#define CLEARANCE_ONE (1 << 30)
+#define CLEARANCE_MIN_ROW ((int32_t)(HYCOL_CLEARANCE_MIN_JACOBIAN * (float)(1 << HYCOL_Q_DISTANCE_FRAC))) /* Q27 */
+static int32_t clearance_share(int32_t distance, int32_t d0) {
+  if (d0 <= 0 || distance <= 0) return 0;
+  if (distance >= d0) return CLEARANCE_ONE;
+  return (int32_t)(((int64_t)distance << 30) / d0);
 }
 
 /* f = -ke (d - d0) - kv ḋ in Q20 (N or N·m), from d - d0 in Q27 and ḋ in
@@ -729,7 +744,11 @@ int32_t hycol_evaluate_q(const hycol_model_q* m, hycol_data_q* d, const int32_t*
   }
 
   int64_t tau[HYCOL_MAX_JOINTS]; /* Q20, saturating sums */
-  for (uint32_t j = 0; j < m->joint_count; ++j) tau[j] = 0;
+  for (uint32_t j = 0; j < m->joint_count; ++j) {
+    tau[j] = 0;
+    d->clearance[j] = CLEARANCE_ONE;
+    d->away[j] = 0;
+  }
   const int32_t d0_capsule = hycol_rescale_sat_s32(m->capsule_gains.d0, m->capsule_gains.d0_frac, HYCOL_Q_DISTANCE_FRAC);
   const int32_t d0_joint_space =
       hycol_rescale_sat_s32(m->joint_space_gains.d0, m->joint_space_gains.d0_frac, HYCOL_Q_DISTANCE_FRAC);
@@ -748,9 +767,15 @@ int32_t hycol_evaluate_q(const hycol_model_q* m, hycol_data_q* d, const int32_t*
     if (v != 0)
       for (uint32_t j = 0; j < m->joint_count; ++j) rate = hycol_add_sat_s64(rate, (int64_t)row[j] * v[j]);
     const int64_t force = pair_force(g, (int64_t)distance - d0, rate);
-    for (uint32_t j = 0; j < m->joint_count; ++j)
+    const int32_t share = clearance_share(distance, d0);
+    for (uint32_t j = 0; j < m->joint_count; ++j) {
       tau[j] = hycol_add_sat_s64(
           tau[j], hycol_i128_shift_round_sat_s64(hycol_i128_mul_s64(row[j], force), HYCOL_Q_DISTANCE_FRAC));
+      if ((row[j] > CLEARANCE_MIN_ROW || row[j] < -CLEARANCE_MIN_ROW) && share < d->clearance[j]) {
+        d->clearance[j] = share;
+        d->away[j] = row[j] > 0 ? 1 : -1;
+      }
+    }
   }
   uint32_t saturated = 0u;
   for (uint32_t j = 0; j < m->joint_count; ++j) {

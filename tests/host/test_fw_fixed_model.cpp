@@ -9,15 +9,18 @@
 // headers are on the include path (linked with hycol_model_<name>).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "hycol/capsule_distance.hpp"
+#include "hycol/fixed_math.h"
 #include "hycol/model.h"
 #include "test_support.hpp"
 
@@ -842,3 +845,80 @@ TEST(FwFixedGeneratedModels, HookquadFixedMatchesFloat) { compare_generated("hoo
 TEST(FwFixedGeneratedModels, Solo12FixedMatchesFloat) { compare_generated("solo12", hycol_solo12_f32, hycol_solo12_q); }
 
 }  // namespace
+
+// The fixed-point clearance (Q30) and direction: the same rule as the float
+// model's (FwModelFloat.ClearanceIsTheClosestActivePairOfEachJoint), from
+// the fixed distances, active list and hycol_pair_jacobian_q; and, on the
+// configurations where both see the same active pairs, the float model's
+// direction and its clearance within 1e-4 (measured: 6.3e-6 on 2,000
+// configurations; a joint involved in one model's row and not the other's,
+// the case of HYCOL_CLEARANCE_MIN_JACOBIAN, would differ by up to 1). The gateway built for boards without an FPU scales the
+// host's stiffness by it (docs/gateway.md).
+TEST(FwFixedGeneratedModels, ClearanceIsTheClosestActivePairOfEachJoint) {
+  const hycol_model_q& m = hycol_hookquad_q;
+  const hycol_model_f32& f = hycol_hookquad_f32;
+  auto data = std::make_unique<hycol_data_q>();
+  auto reference = std::make_unique<hycol_data_f32>();
+  hycol_data_q_init(data.get());
+  hycol_data_f32_init(reference.get());
+  for (int j = 0; j < HYCOL_MAX_JOINTS; ++j) {
+    EXPECT_EQ(data->clearance[j], 1 << 30) << "before any evaluation";
+    EXPECT_EQ(data->away[j], 0);
+  }
+  const int32_t d0[2] = {hycol_rescale_sat_s32(m.capsule_gains.d0, m.capsule_gains.d0_frac, HYCOL_Q_DISTANCE_FRAC),
+                         hycol_rescale_sat_s32(m.joint_space_gains.d0, m.joint_space_gains.d0_frac, HYCOL_Q_DISTANCE_FRAC)};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> angle(-3.1f, 3.1f);
+  std::vector<float> qf(m.joint_count);
+  std::vector<int32_t> q(m.joint_count), v(m.joint_count, 0), row(HYCOL_MAX_JOINTS);
+  int partly = 0, compared = 0;
+  double worst = 0.0;
+  for (int s = 0; s < 2000; ++s) {
+    for (std::size_t j = 0; j < qf.size(); ++j) {
+      qf[j] = angle(rng);
+      q[j] = static_cast<int32_t>(std::lround(static_cast<double>(qf[j]) / kQ27));
+    }
+    ASSERT_EQ(hycol_evaluate_q(&m, data.get(), q.data(), v.data()), HYCOL_OK);
+    std::vector<int32_t> expected(m.joint_count, 1 << 30);
+    std::vector<int8_t> away(m.joint_count, 0);
+    for (int a = 0; a < data->active_count; ++a) {
+      const uint32_t pair = data->active[a];
+      const int32_t pair_d0 = d0[pair < m.capsule_pair_count ? 0 : 1];
+      const int32_t d = data->distance[pair];
+      const int32_t share = pair_d0 <= 0 || d <= 0 ? 0
+                            : d >= pair_d0         ? (1 << 30)
+                                                   : static_cast<int32_t>((static_cast<int64_t>(d) << 30) / pair_d0);
+      ASSERT_EQ(hycol_pair_jacobian_q(&m, data.get(), pair, row.data()), HYCOL_OK);
+      for (std::size_t j = 0; j < m.joint_count; ++j)
+        if (std::abs(row[j] * kQ27) > HYCOL_CLEARANCE_MIN_JACOBIAN && share < expected[j]) {
+          expected[j] = share;
+          away[j] = row[j] > 0 ? 1 : -1;
+        }
+    }
+    for (int j = 0; j < m.joint_count; ++j) {
+      EXPECT_EQ(data->clearance[j], expected[static_cast<std::size_t>(j)]) << "sample " << s << " joint " << j;
+      EXPECT_EQ(data->away[j], away[static_cast<std::size_t>(j)]) << "sample " << s << " joint " << j;
+      partly += data->clearance[j] > 0 && data->clearance[j] < (1 << 30);
+    }
+    ASSERT_EQ(hycol_evaluate_f32(&f, reference.get(), qf.data(), nullptr), HYCOL_OK);
+    if (reference->active_count != data->active_count ||
+        !std::equal(data->active, data->active + data->active_count, reference->active))
+      continue;
+    ++compared;
+    for (int j = 0; j < m.joint_count; ++j) {
+      worst = std::max(worst, std::abs(data->clearance[j] * kQ30 - static_cast<double>(reference->clearance[j])));
+      EXPECT_EQ(data->away[j], static_cast<int8_t>(reference->away[j])) << "sample " << s << " joint " << j;
+    }
+  }
+  EXPECT_GT(partly, 100) << "few joints between contact and activation: the test exercises little";
+  EXPECT_GT(compared, 1500);
+  EXPECT_LT(worst, 1e-4) << "the fixed clearance strays from the float one";
+  RecordProperty("clearance_max_abs_error_vs_float", hycol::test::sci(worst));
+  q[3] = INT32_MIN;  // valid angle; an invalid velocity instead
+  v[3] = INT32_MAX;
+  ASSERT_NE(hycol_evaluate_q(&m, data.get(), q.data(), v.data()), HYCOL_OK);
+  for (int j = 0; j < HYCOL_MAX_JOINTS; ++j) {
+    EXPECT_EQ(data->clearance[j], 0) << "after an error";
+    EXPECT_EQ(data->away[j], 0);
+  }
+}

@@ -272,7 +272,7 @@ TEST(FwModelFloat, BadInputsAreRejectedCountedAndSafe) {
 }
 
 // Each joint's clearance is the smallest d / d0 of the active pairs whose
-// Jacobian row involves it (recomputed here from the distances, the active
+// Jacobian row involves it (|J_j| > HYCOL_CLEARANCE_MIN_JACOBIAN) (recomputed here from the distances, the active
 // list and hycol_pair_jacobian_f32), 1 when none does; 0 after an error.
 // Its direction (away) is the sign of that pair's row entry.
 TEST(FwModelFloat, ClearanceIsTheClosestActivePairOfEachJoint) {
@@ -299,7 +299,7 @@ TEST(FwModelFloat, ClearanceIsTheClosestActivePairOfEachJoint) {
       const float share = d0 > 0 ? std::clamp(data->distance[pair] / d0, 0.0f, 1.0f) : 0.0f;
       ASSERT_EQ(hycol_pair_jacobian_f32(&m, data.get(), pair, row.data()), HYCOL_OK);
       for (std::size_t j = 0; j < m.joint_count; ++j)
-        if (row[j] != 0.0f && share < expected[j]) {
+        if (std::abs(row[j]) > HYCOL_CLEARANCE_MIN_JACOBIAN && share < expected[j]) {
           expected[j] = share;
           away[j] = row[j] > 0.0f ? 1.0f : -1.0f;
         }

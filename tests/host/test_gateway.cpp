@@ -524,10 +524,10 @@ TEST(Gateway, AConfigurationOfOtherTablesOrWithAWrongCrcNeverArms) {
   {
     World w;
     ASSERT_EQ(w.init(), 0);
-    EXPECT_EQ(hycol_gw_config_verify(&w.config, &hycol_hookquad_f32), 0);
+    EXPECT_EQ(hycol_gw_config_verify(&w.config, hycol_hookquad_f32.info), 0);
     w.config.motors[4].torque_limit = 50.0f;  // still a valid configuration: init would take it
     EXPECT_EQ(hycol_gw_config_check(&w.config, 12), 0);
-    EXPECT_EQ(hycol_gw_config_verify(&w.config, &hycol_hookquad_f32), HYCOL_GW_ERR_CRC);
+    EXPECT_EQ(hycol_gw_config_verify(&w.config, hycol_hookquad_f32.info), HYCOL_GW_ERR_CRC);
     expect_never_arms(w);
   }
   {
@@ -535,7 +535,7 @@ TEST(Gateway, AConfigurationOfOtherTablesOrWithAWrongCrcNeverArms) {
     ASSERT_EQ(w.init(), 0);
     w.config.content_hash = "0123456789abcdef";  // another generation's tables
     w.config.crc32 = hycol_gw_config_crc32(&w.config);
-    EXPECT_EQ(hycol_gw_config_verify(&w.config, &hycol_hookquad_f32), HYCOL_GW_ERR_HASH);
+    EXPECT_EQ(hycol_gw_config_verify(&w.config, hycol_hookquad_f32.info), HYCOL_GW_ERR_HASH);
     expect_never_arms(w);
   }
 }
@@ -1134,7 +1134,7 @@ TEST(Gateway, GeneratedConfigurationsBoot) {
   for (const auto& r : robots) {
     EXPECT_EQ(hycol_gw_config_check(r.config, r.model->joint_count), 0);
     EXPECT_EQ(hycol_gw_config_crc32(r.config), r.config->crc32);
-    EXPECT_EQ(hycol_gw_config_verify(r.config, r.model), 0);
+    EXPECT_EQ(hycol_gw_config_verify(r.config, r.model->info), 0);
     hycol_gateway gw{};
     ScriptedBoard board;
     const hycol_board b = board.board();
@@ -1144,5 +1144,5 @@ TEST(Gateway, GeneratedConfigurationsBoot) {
     EXPECT_EQ(gw.latched, 0u);
   }
   // The tables of one robot and the configuration of the other: refused at BOOT.
-  EXPECT_EQ(hycol_gw_config_verify(&hycol_solo12_gateway, &hycol_hookquad_f32), HYCOL_GW_ERR_HASH);
+  EXPECT_EQ(hycol_gw_config_verify(&hycol_solo12_gateway, hycol_hookquad_f32.info), HYCOL_GW_ERR_HASH);
 }

@@ -11,6 +11,13 @@
 include(HycolGenerated)
 hycol_generated_models(hycol_golden_models)
 
+# The fixed-point loop's golden run (gateway_golden.c) sweeps the legs to a
+# pose within d0 of a pair and back: the bundled robot's left legs crossed,
+# Solo-12's front left upper leg into the body (its shoulder scenario's
+# end); other robots take the first.
+set(hycol_golden_pose_hookquad "0.0f,1.2f,-1.0f,0.3f,0.6f,-1.2f,0.0f,-1.3f,1.9f,0.3f,0.6f,-1.2f")
+set(hycol_golden_pose_solo12 "1.5f,-2.2f,0.0f")
+
 # ------------------------------------------------------------------ host
 if(NOT CMAKE_CROSSCOMPILING)
   # Errors of libm and of the float path's sincos/tanh (hycol/fast_math_f32.h).
@@ -39,6 +46,30 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_compile_options(hycol-fw-golden PRIVATE -Wall -Wextra -pedantic)
   set_target_properties(hycol-fw-golden PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_link_libraries(hycol-fw-golden PRIVATE hycol_fw_model ${targets} m)
+
+  # The whole loop on the fixed-point model (gateway_golden.c): the host's
+  # run writes the CRC the Cortex-M3 run must reproduce. Linked with
+  # hycol_fw_loop_q and the generated configuration's source (not
+  # hycol_gateway_<name>, which brings the float loop).
+  set(gateway_golden_targets "")
+  foreach(name IN LISTS hycol_golden_models)
+    set(config "${PROJECT_SOURCE_DIR}/generated/${name}/${name}_gateway.c")
+    if(NOT EXISTS "${config}")
+      continue()
+    endif()
+    add_executable(hycol-fw-gateway-golden-${name} gateway_golden.c "${config}")
+    set(pose "${hycol_golden_pose_hookquad}")
+    if(DEFINED hycol_golden_pose_${name})
+      set(pose "${hycol_golden_pose_${name}}")
+    endif()
+    target_compile_definitions(hycol-fw-gateway-golden-${name} PRIVATE HYCOL_GOLDEN_ROBOT=${name}
+      "HYCOL_GOLDEN_HEADER=\"hycol_gateway_${name}.h\"" "HYCOL_GOLDEN_POSE=${pose}")
+    target_compile_options(hycol-fw-gateway-golden-${name} PRIVATE -Wall -Wextra -Wdouble-promotion -Werror)
+    set_target_properties(hycol-fw-gateway-golden-${name} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+    target_link_libraries(hycol-fw-gateway-golden-${name} PRIVATE hycol_fw_loop_q hycol_model_${name})
+    list(APPEND gateway_golden_targets hycol-fw-gateway-golden-${name})
+  endforeach()
+  add_custom_target(hycol-fw-gateway-golden DEPENDS ${gateway_golden_targets})
   return()
 endif()
 
@@ -155,6 +186,33 @@ foreach(name IN LISTS hycol_golden_models)
           --skip-call hycol_evaluate_f32@hycol_gw_tick
           --evaluations 400,50
         DEPENDS hycol-gateway-profile-${name} USES_TERMINAL)
+    endif()
+  endif()
+
+  # The whole loop on the fixed-point model, on a core without an FPU
+  # (cortex-m3, HYCOL_GW_FIXED_POINT): the frames of gateway_golden.c's run
+  # against the host's (its CRC in HYCOL_GOLDEN_DIR/golden_gateway_<name>.h).
+  if(path_q AND HYCOL_GW_FIXED_POINT AND TARGET hycol_gateway_${name})
+    set(expected "${HYCOL_GOLDEN_DIR}/golden_gateway_${name}.h")
+    if(HYCOL_GOLDEN_DIR AND EXISTS "${expected}")
+      hycol_qemu_executable(hycol-gateway-golden-${name} gateway_golden.c)
+      set(pose "${hycol_golden_pose_hookquad}")
+      if(DEFINED hycol_golden_pose_${name})
+        set(pose "${hycol_golden_pose_${name}}")
+      endif()
+      target_compile_definitions(hycol-gateway-golden-${name} PRIVATE HYCOL_GOLDEN_ROBOT=${name}
+        "HYCOL_GOLDEN_HEADER=\"hycol_gateway_${name}.h\"" "HYCOL_GOLDEN_EXPECTED_HEADER=\"${expected}\""
+        "HYCOL_GOLDEN_POSE=${pose}")
+      target_compile_options(hycol-gateway-golden-${name} PRIVATE -Wall -Wextra -Wdouble-promotion -Werror)
+      target_link_libraries(hycol-gateway-golden-${name} PRIVATE hycol_gateway_${name})
+      set_property(TARGET hycol-gateway-golden-${name} APPEND PROPERTY LINK_DEPENDS "${expected}")
+      add_test(NAME qemu.gateway-golden.${name} COMMAND hycol-gateway-golden-${name})
+      set_tests_properties(qemu.gateway-golden.${name} PROPERTIES LABELS "qemu;loop" TIMEOUT ${HYCOL_QEMU_TIMEOUT}
+        FAIL_REGULAR_EXPRESSION "FAIL")
+    else()
+      add_test(NAME qemu.gateway-golden.${name} COMMAND ${CMAKE_COMMAND} -E echo
+        "no ${expected}: run boards/qemu-mps2/check.sh HOST_BUILD_DIR")
+      set_tests_properties(qemu.gateway-golden.${name} PROPERTIES LABELS qemu WILL_FAIL TRUE)
     endif()
   endif()
 

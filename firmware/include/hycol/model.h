@@ -20,9 +20,11 @@
  *      saturated to ±torque_limit[j]. The pairs that took part are listed in
  *      data->active (telemetry: which pair tripped).
  *   5. Per joint, its clearance: the smallest d / d0 (clamped to [0, 1]; 0
- *      when d0 <= 0) of the active pairs whose J involves the joint, 1 when
- *      none does, and the direction of that pair's J_j (away: the sign of
- *      q_j that increases its distance). The gateway scales down the relayed
+ *      when d0 <= 0) of the active pairs whose J involves the joint
+ *      (|J_j| > HYCOL_CLEARANCE_MIN_JACOBIAN: an entry that is zero but for
+ *      rounding moves nothing, and its sign is noise), 1 when none does, and
+ *      the direction of that pair's J_j (away: the sign of q_j that
+ *      increases its distance). The gateway scales down the relayed
  *      stiffness of a joint pulled into that pair by it (docs/gateway.md).
  *
  * Pair order: capsule pairs first (index 0..capsule_pair_count-1), then the
@@ -69,6 +71,11 @@ extern "C" {
 #define HYCOL_MAX_JOINT_SPACE_PAIRS 16
 #define HYCOL_MAX_PAIRS (HYCOL_MAX_CAPSULE_PAIRS + HYCOL_MAX_JOINT_SPACE_PAIRS)
 #define HYCOL_ROOT_FRAME 255u /* frame index of the root body (the world) */
+
+/* The clearance's involvement threshold: 1e-4 m (or rad) of distance per
+ * rad, a tenth of a millimetre per radian; the float and fixed-point rows
+ * agree far above it (their Q27 grain is 7.5e-9). */
+#define HYCOL_CLEARANCE_MIN_JACOBIAN 1e-4f
 
 /* Input ranges. A joint position beyond ±HYCOL_MAX_ABS_Q rad or a velocity
  * beyond ±HYCOL_MAX_ABS_V rad/s (or any non-finite value) is rejected. */
@@ -302,6 +309,8 @@ typedef struct {
   int32_t normal[HYCOL_MAX_CAPSULE_PAIRS][3];         /* Q30 */
   int32_t gradient[HYCOL_MAX_JOINT_SPACE_PAIRS][HYCOL_MLP_MAX_JOINTS]; /* Q27 rad/rad */
   int32_t tau[HYCOL_MAX_JOINTS];                      /* Q20 N·m */
+  int32_t clearance[HYCOL_MAX_JOINTS];                /* Q30 in [0, 1]: as hycol_data_f32.clearance */
+  int8_t away[HYCOL_MAX_JOINTS];                      /* +1, -1 or 0: as hycol_data_f32.away */
   uint8_t active[HYCOL_MAX_PAIRS];
   uint8_t active_count;
   uint32_t saturated;

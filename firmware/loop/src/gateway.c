@@ -68,7 +68,7 @@ static bool prepare_moteus(const hycol_gw_config* c, const hycol_gw_motor* mo, h
   return true;
 }
 
-int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_model_f32* model) {
+int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_gw_model* model) {
   if (gw == NULL || c == NULL || model == NULL) return HYCOL_GW_ERR_ARGUMENT;
   const int32_t checked = hycol_gw_config_check(c, model->joint_count);
   if (checked != 0) return checked;
@@ -86,6 +86,9 @@ int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* c, const hycol_m
   gw->model = model;
   gw->state = HYCOL_GW_BOOT;
   hycol_data_f32_init(&gw->data);
+#if defined(HYCOL_GW_FIXED_POINT) && HYCOL_GW_FIXED_POINT
+  hycol_data_q_init(&gw->data_q);
+#endif
   memset(gw->motor_by_id, 0xFF, sizeof gw->motor_by_id);
   const float nan = __builtin_nanf("");
   for (uint32_t j = 0; j < HYCOL_MAX_JOINTS; ++j) {
@@ -291,11 +294,59 @@ static void update_joints(hycol_gateway* gw, uint64_t now64) {
   if (gw->state == HYCOL_GW_ARMED && !gw->host_fresh) fault(gw, HYCOL_GW_FAULT_HOST_TIMEOUT);
 }
 
+#if defined(HYCOL_GW_FIXED_POINT) && HYCOL_GW_FIXED_POINT
+/* x · scale (a power of two) rounded to the nearest integer; the caller has
+ * bounded x. */
+static int32_t to_fixed(float x, float scale) {
+  const float y = x * scale;
+  return (int32_t)(y >= 0.0f ? y + 0.5f : y - 0.5f);
+}
+
+/* The fixed-point model on the extrapolated state: positions wrapped into
+ * [-π, π] (the model is 2π-periodic; Q27 holds ±16 rad), then its results
+ * into the float view the loop reads. Inputs beyond the float model's
+ * ranges fail as they would there. */
+static bool evaluate(hycol_gateway* gw) {
+  const hycol_gw_model* m = gw->model;
+  int32_t q[HYCOL_MAX_JOINTS], v[HYCOL_MAX_JOINTS];
+  for (uint32_t j = 0; j < m->joint_count; ++j) {
+    const float qj = gw->q_hat[j], vj = gw->v_hat[j];
+    if (!(qj >= -HYCOL_MAX_ABS_Q && qj <= HYCOL_MAX_ABS_Q) || !(vj >= -HYCOL_MAX_ABS_V && vj <= HYCOL_MAX_ABS_V))
+      return false;
+    const float turns = qj * 0.15915494f; /* 1 / 2π */
+    const float wrapped = qj - 6.2831853f * (float)(int32_t)(turns >= 0.0f ? turns + 0.5f : turns - 0.5f);
+    q[j] = to_fixed(wrapped, (float)(1 << HYCOL_Q_ANGLE_FRAC));
+    v[j] = to_fixed(vj, (float)(1 << HYCOL_Q_VELOCITY_FRAC));
+  }
+  hycol_data_q* dq = &gw->data_q;
+  if (hycol_evaluate_q(m, dq, q, v) != HYCOL_OK) return false;
+  hycol_data_f32* d = &gw->data;
+  const uint32_t pairs = (uint32_t)m->capsule_pair_count + m->joint_space_pair_count;
+  for (uint32_t k = 0; k < pairs; ++k) d->distance[k] = (float)dq->distance[k] * (1.0f / (float)(1 << HYCOL_Q_DISTANCE_FRAC));
+  for (uint32_t k = 0; k < dq->active_count; ++k) d->active[k] = dq->active[k];
+  d->active_count = dq->active_count;
+  d->saturated = dq->saturated;
+  for (uint32_t j = 0; j < m->joint_count; ++j) {
+    d->tau[j] = (float)dq->tau[j] * (1.0f / (float)(1 << HYCOL_Q_TORQUE_FRAC));
+    d->clearance[j] = (float)dq->clearance[j] * (1.0f / (float)(1 << 30));
+    d->away[j] = (float)dq->away[j];
+    d->q[j] = gw->q_hat[j];
+  }
+  return true;
+}
+#define model_check hycol_model_q_check
+#else
+static bool evaluate(hycol_gateway* gw) {
+  return hycol_evaluate_f32(gw->model, &gw->data, gw->q_hat, gw->v_hat) == HYCOL_OK;
+}
+#define model_check hycol_model_f32_check
+#endif
+
 /* τ_safety on the extrapolated state. A joint never heard from leaves the
  * model unevaluated: τ_safety = 0. */
 static void evaluate_model(hycol_gateway* gw) {
   const uint32_t joints = gw->config->motor_count;
-  gw->model_evaluated = gw->all_seen && hycol_evaluate_f32(gw->model, &gw->data, gw->q_hat, gw->v_hat) == HYCOL_OK;
+  gw->model_evaluated = gw->all_seen && evaluate(gw);
   if (gw->all_seen && !gw->model_evaluated) fault(gw, HYCOL_GW_FAULT_MODEL);
   /* The model saturates its torques (finite, within HYCOL_TAU_MAX), and
    * command_for clamps the sum again: a copy, not a check per joint. */
@@ -321,7 +372,7 @@ static void step_state(hycol_gateway* gw, uint64_t now) {
   gw->pending_flags = 0;
   switch (gw->state) {
     case HYCOL_GW_BOOT:
-      if (hycol_model_f32_check(gw->model) == HYCOL_OK && hycol_gw_config_verify(gw->config, gw->model) == 0) {
+      if (model_check(gw->model) == HYCOL_OK && hycol_gw_config_verify(gw->config, gw->model->info) == 0) {
         gw->state = HYCOL_GW_WAIT_DRIVERS;
       } else {
         gw->state = HYCOL_GW_SAFE;
@@ -589,7 +640,7 @@ static bool send_telemetry(hycol_gateway* gw, const hycol_board* b, uint64_t now
     gw->telemetry_valid = true;
     gw->telemetry_at[0] = gw->telemetry_at[1] = 0xFFu;
   }
-  const hycol_model_f32* model = gw->model;
+  const hycol_gw_model* model = gw->model;
   const uint32_t capsules = model->capsule_pair_count, pairs = capsules + model->joint_space_pair_count;
   const uint32_t from = gw->telemetry_pair;
   const uint32_t to = pairs - from > HYCOL_GW_TELEMETRY_PAIRS_PER_TICK ? from + HYCOL_GW_TELEMETRY_PAIRS_PER_TICK : pairs;

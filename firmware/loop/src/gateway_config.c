@@ -101,11 +101,11 @@ uint32_t hycol_gw_config_crc32(const hycol_gw_config* c) {
   return crc;
 }
 
-int32_t hycol_gw_config_verify(const hycol_gw_config* c, const hycol_model_f32* model) {
-  if (c == NULL || model == NULL || model->info == NULL) return HYCOL_GW_ERR_ARGUMENT;
+int32_t hycol_gw_config_verify(const hycol_gw_config* c, const hycol_model_info* info) {
+  if (c == NULL || info == NULL) return HYCOL_GW_ERR_ARGUMENT;
   if (hycol_gw_config_crc32(c) != c->crc32) return HYCOL_GW_ERR_CRC;
   const char* mine = c->content_hash;
-  const char* theirs = model->info->content_hash;
+  const char* theirs = info->content_hash;
   if (mine == NULL || theirs == NULL) return HYCOL_GW_ERR_HASH;
   uint32_t n = 0;
   while (n < HYCOL_MAX_NAME_LENGTH && mine[n] != '\0' && mine[n] == theirs[n]) ++n;

@@ -58,6 +58,16 @@ extern "C" {
   {HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT32, HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16, HYCOL_MOTEUS_INT16, \
    HYCOL_MOTEUS_INT16}
 
+/* The model the gateway evaluates: the float tables, or, in a build with
+ * HYCOL_GW_FIXED_POINT=1 (boards without an FPU: the cortex-m3 preset,
+ * library hycol_fw_loop_q on the host), the fixed-point ones. The loop reads
+ * the results through the float view `data` either way. */
+#if defined(HYCOL_GW_FIXED_POINT) && HYCOL_GW_FIXED_POINT
+typedef hycol_model_q hycol_gw_model;
+#else
+typedef hycol_model_f32 hycol_gw_model;
+#endif
+
 typedef enum { HYCOL_GW_BOOT = 0, HYCOL_GW_WAIT_DRIVERS = 1, HYCOL_GW_ARMED = 2, HYCOL_GW_SAFE = 3 } hycol_gw_state;
 
 /* Latched fault bits; counters per bit in hycol_gateway.fault_count. */
@@ -103,8 +113,11 @@ typedef struct {
   uint32_t frames_sent, frames_received, frames_dropped;
   uint64_t last_tick_us;
   const hycol_gw_config* config;
-  const hycol_model_f32* model;
-  hycol_data_f32 data;
+  const hycol_gw_model* model;
+  hycol_data_f32 data; /* the model's results (the fixed-point build converts them into it) */
+#if defined(HYCOL_GW_FIXED_POINT) && HYCOL_GW_FIXED_POINT
+  hycol_data_q data_q;
+#endif
   hycol_gw_joint_state joint[HYCOL_MAX_JOINTS];
   /* The host's commands as the frames carry them (5 counts a joint,
    * hycol_host_decode_command_counts): converted when relayed, one joint a
@@ -165,7 +178,7 @@ typedef struct {
 /* Checks the configuration (hycol_gw_config_check against the model's joint
  * count) and resets `gw` to BOOT: 0, HYCOL_GW_ERR_ARGUMENT or
  * HYCOL_GW_ERR_CONFIG. */
-int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* config, const hycol_model_f32* model);
+int32_t hycol_gw_init(hycol_gateway* gw, const hycol_gw_config* config, const hycol_gw_model* model);
 
 /* One tick at board->now_us(). */
 void hycol_gw_tick(hycol_gateway* gw, const hycol_board* board);

@@ -99,9 +99,10 @@ int32_t hycol_gw_config_check(const hycol_gw_config* config, uint32_t joint_coun
  * Counts beyond capacity are clamped, so a corrupt count cannot run away. */
 uint32_t hycol_gw_config_crc32(const hycol_gw_config* config);
 
-/* At BOOT: crc32 is the configuration's and content_hash the model's.
+/* At BOOT: crc32 is the configuration's and content_hash the model's (its
+ * info: float and fixed-point tables share it).
  * 0, HYCOL_GW_ERR_ARGUMENT, HYCOL_GW_ERR_CRC or HYCOL_GW_ERR_HASH. */
-int32_t hycol_gw_config_verify(const hycol_gw_config* config, const hycol_model_f32* model);
+int32_t hycol_gw_config_verify(const hycol_gw_config* config, const hycol_model_info* info);
 
 #ifdef __cplusplus
 }
