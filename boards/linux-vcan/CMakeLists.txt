@@ -57,3 +57,16 @@ add_executable(hycol-pilot pilot/main.cpp)
 target_link_libraries(hycol-pilot PRIVATE hycol_board_socketcan hycol_softboard_models yaml-cpp hycol_warnings)
 target_compile_features(hycol-pilot PRIVATE cxx_std_17)
 
+
+# The QEMU board's world (#10, docs/qemu-slcan.md). hycol-qemu-link: in the
+# soft-board's place, the motor buses forwarded to the ARM binary's SLCAN
+# lines (slcan0, slcan1), the host bus and the simulator's clock on its
+# control line. hycol-serial-exec: QEMU's UART sockets on fds 3, 4, ... of
+# user-mode Linux (uml-run.sh --serial).
+add_executable(hycol-qemu-link qemu_link/main.cpp)
+target_link_libraries(hycol-qemu-link PRIVATE hycol_board_socketcan hycol_softboard_models hycol_fw_can hycol_warnings)
+target_compile_features(hycol-qemu-link PRIVATE cxx_std_17)
+
+add_executable(hycol-serial-exec qemu_link/serial_exec.c)
+set_target_properties(hycol-serial-exec PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(hycol-serial-exec PRIVATE -Wall -Wextra -Wconversion -Werror)

@@ -64,3 +64,4 @@ hycol_qemu_add_test(qemu.selftest.pass hycol-qemu-selftest-pass EXIT 0
   OUTPUT "icount: loop of 200000 instructions measured as 2000[0-9][0-9] .*PASS")
 hycol_qemu_add_test(qemu.selftest.fail hycol-qemu-selftest-fail EXIT 1 OUTPUT "deliberate failure")
 hycol_qemu_add_test(qemu.selftest.fault hycol-qemu-selftest-fault EXIT 1 OUTPUT "FAULT: UsageFault")
+add_subdirectory(gateway)

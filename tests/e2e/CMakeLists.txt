@@ -126,3 +126,37 @@ hycol_e2e_scenario(shoulder_into_body solo12 "${PROJECT_SOURCE_DIR}/host/robots/
   "${PROJECT_SOURCE_DIR}/host/robots/solo12/scenarios/shoulder_into_body.yaml" 900 FD
   ENV "MOTORSIM_ARGS=--package-path example-robot-data=${HYCOL_SHARED_DIR}/robots/example-robot-data --no-contact base_link")
 
+
+# e2e-qemu (docs/qemu-slcan.md): the same worlds against the gateway's ARM
+# binary under QEMU (mps2-an386, Cortex-M4F), its buses on UARTs speaking
+# SLCAN: Linux's slcan (classic frames) for the motor buses, so the robot
+# with MIT (classic) buses, the bundled one. The image comes from the
+# cortex-m4f build (boards/qemu-mps2/check.sh builds it before ./run test
+# runs these); a missing image fails the test. Select with -L '^e2e-qemu$'
+# (and the soft-board's with -L '^e2e$': -L takes a regular expression).
+set(HYCOL_QEMU_GATEWAY_DIR "${PROJECT_SOURCE_DIR}/build/m4f/boards/qemu-mps2/gateway" CACHE PATH
+    "Folder of the cortex-m4f build's hycol-qemu-gateway-<robot>.elf (the e2e-qemu tests)")
+if(TARGET hycol-qemu-link AND TARGET hycol-serial-exec AND TARGET hycol_gateway_hookquad)
+  function(hycol_e2e_qemu name timeout script)
+    add_test(NAME e2e-qemu.${name}.hookquad
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/qemu_run.sh" "${HYCOL_QEMU_GATEWAY_DIR}/hycol-qemu-gateway-hookquad.elf"
+        $<TARGET_FILE:hycol-serial-exec> "${CMAKE_CURRENT_BINARY_DIR}/qemu-${name}-hookquad"
+        --vcan vcan0 --vcan vcan1 --vcan vcanh:fd --vcan vcanp:fd -- env BOARD=qemu "${script}" ${ARGN})
+    set_tests_properties(e2e-qemu.${name}.hookquad PROPERTIES LABELS e2e-qemu TIMEOUT ${timeout})
+  endfunction()
+  # Linux's slcan.ko on UART0 against the board: one frame each way per
+  # tick (more stalls slcan.ko under user-mode Linux, docs/qemu-slcan.md).
+  add_test(NAME e2e-qemu.slcan.hookquad
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/qemu_run.sh" "${HYCOL_QEMU_GATEWAY_DIR}/hycol-qemu-gateway-hookquad.elf"
+      $<TARGET_FILE:hycol-serial-exec> "${CMAKE_CURRENT_BINARY_DIR}/qemu-slcan-hookquad" --slcan ttyS0:slcan0 --
+      "${CMAKE_CURRENT_SOURCE_DIR}/qemu_slcan_smoke.sh" "001#0102030405" "${CMAKE_CURRENT_BINARY_DIR}/qemu-slcan-hookquad")
+  set_tests_properties(e2e-qemu.slcan.hookquad PROPERTIES LABELS e2e-qemu TIMEOUT 300)
+  hycol_e2e_qemu(scenario.crossing_legs 1200 "${CMAKE_CURRENT_SOURCE_DIR}/scenario_collision.sh"
+    "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol> "${hookquad}/robot.yaml" hookquad
+    "${hookquad}/hookquad.urdf" "${hookquad}/scenarios/crossing_legs.yaml" 15000
+    "${CMAKE_CURRENT_BINARY_DIR}/qemu-scenario-crossing-legs-hookquad/world")
+  hycol_e2e_qemu(loss 1200 "${CMAKE_CURRENT_SOURCE_DIR}/loss.sh"
+    "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol> "${hookquad}/robot.yaml" hookquad
+    "${hookquad}/hookquad.urdf" "${hookquad}/scenarios/stand.yaml" 3
+    "${CMAKE_CURRENT_BINARY_DIR}/qemu-loss-hookquad/world")
+endif()

@@ -40,7 +40,8 @@ for safety in off on; do
   { echo "== safety $safety (exit $rc); the gateway's telemetry: closest capsule pair $closest"
     head -14 "$out/safety-$safety/truth.txt"
     grep '^tracking ' "$out/safety-$safety/truth.txt" || true
-    grep '^bus .* load ' "$out/safety-$safety/motorsim.txt" || true; } >> "$out/summary.txt"
+    grep '^bus .* load ' "$out/safety-$safety/motorsim.txt" || true
+    grep '^instructions per tick' "$out/safety-$safety/softboard.txt" || true; } >> "$out/summary.txt"
   check_bus_plan "$out/safety-$safety/motorsim.txt"
   free=$(sed -n 's/^tracking where the reference is free .*: \([0-9]*\) of [0-9]* rows.*/\1/p' "$out/safety-$safety/truth.txt")
   [[ -n "$free" && $free -gt 0 ]] || fail "safety $safety: no row where the reference is free to measure the tracking on"

@@ -16,6 +16,13 @@
 #       --json` file) puts the plan's loads and rates beside the measured
 #       ones in motorsim.txt; END (default "ARMED, faults latched 0x000") is
 #       the soft-board's expected final line.
+#       BOARD=qemu: the gateway is the ARM binary under QEMU instead
+#       (docs/qemu-slcan.md): hycol-qemu-link takes the soft-board's place,
+#       forwarding vcan0/vcan1 to the SLCAN lines /dev/ttyS0 and /dev/ttyS1
+#       and vcanh to the control line QEMU_CONTROL (default /dev/ttyS2);
+#       its outputs keep the
+#       soft-board's names (softboard.txt, .err, .csv; instructions.txt the
+#       ARM's instructions per tick).
 #   check_bus_plan MOTORSIM_TXT  every bus's load within the plan's budget and
 #       every motor at >= 90 % of the plan's rate (hycol-motorsim's report of
 #       a run with PLAN set)
@@ -68,8 +75,14 @@ run_world() {
     --telemetry "$out/telemetry.csv" ${PILOT_ARGS:-} \
     3< "$out/pilot.clock" 4> "$out/pilot.ack" > "$out/pilot.txt" 2> "$out/pilot.err" &
   local pilot=$!
-  "$bin/hycol-softboard" --model "$model" --bus can0=vcan0 --bus can1=vcan1 --bus host=vcanh --clock 3 --ack 4 \
-    --safety "$safety" --csv "$out/softboard.csv" 3< "$out/board.clock" 4> "$out/board.ack" > "$out/softboard.txt" 2> "$out/softboard.err" &
+  local prefix=softboard board_cmd=("$bin/hycol-softboard" --model "$model" --bus can0=vcan0 --bus can1=vcan1 --bus host=vcanh)
+  if [[ ${BOARD:-softboard} == qemu ]]; then
+    prefix=qemu-link
+    board_cmd=("$bin/hycol-qemu-link" --model "$model" --bus can0=vcan0:/dev/ttyS0 --bus can1=vcan1:/dev/ttyS1 --bus host=vcanh
+      --control "${QEMU_CONTROL:-/dev/ttyS2}" --instructions "$out/instructions.txt")
+  fi
+  "${board_cmd[@]}" --clock 3 --ack 4 --safety "$safety" --csv "$out/softboard.csv" \
+    3< "$out/board.clock" 4> "$out/board.ack" > "$out/softboard.txt" 2> "$out/softboard.err" &
   local board=$!
   local plan=()
   [[ -n "${PLAN:-}" ]] && plan=(--plan "$PLAN")
@@ -77,10 +90,10 @@ run_world() {
     "${plan[@]}" --ticks "$ticks" --csv "$out/joints.csv" --clock-out 5 --ack-in 6 --clock-out 7 --ack-in 8 ${MOTORSIM_ARGS:-} \
     5> "$out/pilot.clock" 6< "$out/pilot.ack" 7> "$out/board.clock" 8< "$out/board.ack" \
     > "$out/motorsim.txt" 2> "$out/motorsim.err" || fail "hycol-motorsim: $(cat "$out/motorsim.err")"
-  wait "$board" || fail "hycol-softboard exited with $? ($(cat "$out/softboard.err"))"
+  wait "$board" || fail "${board_cmd[0]##*/} exited with $? ($(cat "$out/softboard.err"))"
   wait "$pilot" || fail "hycol-pilot exited with $? ($(cat "$out/pilot.err"))"
   rm -f "$out"/*.clock "$out"/*.ack
   local end=${END:-"ARMED, faults latched 0x000"}
-  grep -q "^softboard $model: $ticks ticks, state $end" "$out/softboard.txt" ||
+  grep -q "^$prefix $model: $ticks ticks, state $end" "$out/softboard.txt" ||
     fail "safety $safety: the gateway did not end '$end': $(head -1 "$out/softboard.txt")"
 }

@@ -121,6 +121,20 @@ FAULT_HANDLER(UsageFault_Handler, 5)
 
 void SysTick_Handler(void); /* src/icount.c */
 
+/* The CMSDK UARTs' interrupts (QEMU hw/arm/mps2.c: UARTn RX on line 2n, TX
+ * on 2n+1): weak, the unexpected-exception report unless a program defines
+ * them (boards/qemu-mps2/gateway/uart.c). */
+#define WEAK_IRQ_HANDLER(name)                                                                     \
+  void name(void);                                                                                 \
+  void name(void) __attribute__((weak, alias("Default_Handler")));
+WEAK_IRQ_HANDLER(UARTRX0_Handler)
+WEAK_IRQ_HANDLER(UARTTX0_Handler)
+WEAK_IRQ_HANDLER(UARTRX1_Handler)
+WEAK_IRQ_HANDLER(UARTTX1_Handler)
+WEAK_IRQ_HANDLER(UARTRX2_Handler)
+WEAK_IRQ_HANDLER(UARTTX2_Handler)
+#undef WEAK_IRQ_HANDLER
+
 /* ------------------------------------------------------- vector table */
 
 typedef union {
@@ -129,7 +143,8 @@ typedef union {
 } vector_entry;
 
 /* 16 system exceptions and the 32 interrupts of the MPS2 FPGA images (none
- * is enabled by this board; a stray one is reported as unexpected). */
+ * is enabled by this board; a stray one is reported as unexpected; the
+ * UARTs' six go to the weak handlers above). */
 __attribute__((section(".isr_vector"), used)) const vector_entry board_vectors[16 + 32] = {
     [0] = {.stack = __stack_top__},
     [1] = {.handler = Reset_Handler},
@@ -147,8 +162,14 @@ __attribute__((section(".isr_vector"), used)) const vector_entry board_vectors[1
     [13] = {.handler = Default_Handler},
     [14] = {.handler = Default_Handler}, /* PendSV */
     [15] = {.handler = SysTick_Handler},
+    [16 + 0] = {.handler = UARTRX0_Handler},
+    [16 + 1] = {.handler = UARTTX0_Handler},
+    [16 + 2] = {.handler = UARTRX1_Handler},
+    [16 + 3] = {.handler = UARTTX1_Handler},
+    [16 + 4] = {.handler = UARTRX2_Handler},
+    [16 + 5] = {.handler = UARTTX2_Handler},
 #define IRQ(n) [16 + (n)] = {.handler = Default_Handler}
-    IRQ(0),  IRQ(1),  IRQ(2),  IRQ(3),  IRQ(4),  IRQ(5),  IRQ(6),  IRQ(7),  IRQ(8),  IRQ(9),  IRQ(10),
+    IRQ(6),  IRQ(7),  IRQ(8),  IRQ(9),  IRQ(10),
     IRQ(11), IRQ(12), IRQ(13), IRQ(14), IRQ(15), IRQ(16), IRQ(17), IRQ(18), IRQ(19), IRQ(20), IRQ(21),
     IRQ(22), IRQ(23), IRQ(24), IRQ(25), IRQ(26), IRQ(27), IRQ(28), IRQ(29), IRQ(30), IRQ(31),
 #undef IRQ
