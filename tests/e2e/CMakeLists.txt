@@ -155,6 +155,10 @@ if(TARGET hycol-qemu-link AND TARGET hycol-serial-exec AND TARGET hycol_gateway_
     "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol> "${hookquad}/robot.yaml" hookquad
     "${hookquad}/hookquad.urdf" "${hookquad}/scenarios/crossing_legs.yaml" 15000
     "${CMAKE_CURRENT_BINARY_DIR}/qemu-scenario-crossing-legs-hookquad/world")
+  hycol_e2e_qemu(scenario.hook_shoulder 1200 "${CMAKE_CURRENT_SOURCE_DIR}/scenario_collision.sh"
+    "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol> "${hookquad}/robot.yaml" hookquad
+    "${hookquad}/hookquad.urdf" "${hookquad}/scenarios/hook_shoulder.yaml" 15000
+    "${CMAKE_CURRENT_BINARY_DIR}/qemu-scenario-hook-shoulder-hookquad/world")
   hycol_e2e_qemu(loss 1200 "${CMAKE_CURRENT_SOURCE_DIR}/loss.sh"
     "$<TARGET_FILE_DIR:hycol-softboard>" $<TARGET_FILE:hycol> "${hookquad}/robot.yaml" hookquad
     "${hookquad}/hookquad.urdf" "${hookquad}/scenarios/stand.yaml" 3
