@@ -162,7 +162,7 @@ foreach(name IN LISTS hycol_golden_models)
   # the loop's instructions per tick against its budget, on the float core.
   # The asserted limit is #7's goal, 2,000 instructions for the loop's worst
   # tick (deterministic counts; measured worst, docs/performance.md: hookquad
-  # (MIT) 1,840, Solo-12 (moteus) 2,000 since the stiffness scaling of #8).
+  # (MIT) 1,880 since #10's clearance threshold, Solo-12 (moteus) 2,000 since the stiffness scaling of #8).
   set(gateway_limit 2000)
   if(path_f32 AND TARGET hycol_gateway_${name})
     hycol_qemu_executable(hycol-gateway-${name} gateway_bench.c)

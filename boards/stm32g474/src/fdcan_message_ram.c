@@ -158,7 +158,7 @@ int32_t stm32g474_fdcan_rx_element_decode(const volatile uint32_t* element, hyco
   uint32_t value = 0u;
   for (uint32_t i = 0u; i < HYCOL_CAN_MAX_LEN; ++i) {
     if (i % 4u == 0u && i < frame->len) value = element[STM32G474_FDCAN_RAM_FRAME_DATA_WORD + i / 4u];
-    frame->data[i] = i < frame->len ? (uint8_t)((value >> (8u * (i % 4u))) & 0xFFu) : 0u;
+    frame->data[i] = (uint8_t)(i < frame->len ? (value >> (8u * (i % 4u))) & 0xFFu : 0u);
   }
   if (meta != 0) {
     meta->timestamp = (uint16_t)(r1 & ELEMENT_RXTS_MASK);
