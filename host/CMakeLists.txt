@@ -22,6 +22,7 @@ add_library(hycol_host
   src/capsule_distance.cpp
   src/capsule_jacobian.cpp
   src/capsule_fit.cpp
+  src/capsule_cover.cpp
   src/srdf.cpp
   src/atomic_file.cpp
   src/triage.cpp

@@ -46,6 +46,7 @@
 // sphere; exact for meshes and boxes).
 #include "hycol/det_math.hpp"
 #include "hycol/capsule_fit.hpp"
+#include "hycol/capsule_cover.hpp"
 
 #include <libqhull_r/libqhull_r.h>
 
@@ -486,7 +487,13 @@ CapsuleFit fit_capsule(const std::vector<BodyPoint>& points, const CapsuleFitOpt
   return fit;
 }
 
-RobotCapsules robot_capsules(const Robot& robot, const CapsuleFitOptions& options) {
+std::vector<Capsule<double>> fit_alternative(const CapsuleFit& fit, std::size_t k) {
+  if (k == 0) return {fit.capsule};
+  return fit.covers.at(k - 1);
+}
+
+RobotCapsules robot_capsules(const Robot& robot, const RobotCapsuleOptions& robot_options) {
+  const CapsuleFitOptions& options = robot_options.fit;
   RobotCapsules out;
   out.bodies = collision_bodies(robot.model);
   for (const auto& [link, pinned] : robot.config.capsules) {
@@ -500,7 +507,16 @@ RobotCapsules robot_capsules(const Robot& robot, const CapsuleFitOptions& option
     const std::vector<BodyPoint> points = body_points(robot.model, body);
     const auto it = robot.config.capsules.find(name);
     if (it == robot.config.capsules.end()) {
-      out.fits.push_back(fit_capsule(points, options));
+      CapsuleFit fit = fit_capsule(points, options);
+      if (fit.hull_volume > 0 && fit.volume > robot_options.loose_ratio * fit.hull_volume) {
+        CapsuleCoverOptions cover_options;
+        cover_options.max_edge = robot_options.cover_max_edge;
+        cover_options.fit = options;
+        const std::vector<BodyPiece> pieces = body_pieces(robot.model, body, robot_options.cover_max_edge);
+        for (std::size_t count = 2; count <= robot_options.max_cover; ++count)
+          fit.covers.push_back(fit_capsule_cover(pieces, count, cover_options).capsules);
+      }
+      out.fits.push_back(std::move(fit));
       continue;
     }
     CapsuleFit fit;

@@ -1,5 +1,8 @@
 #include "hycol/safety_model.hpp"
 
+#include "hycol/capsule_cover.hpp"
+#include "hycol/triage.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +26,11 @@ using nlohmann::json;
 
 namespace hycol {
 namespace {
+
+// The triage's choice of covers stays within what the firmware holds.
+static_assert(TriageOptions{}.max_capsules == HYCOL_MAX_CAPSULES &&
+                  TriageOptions{}.max_capsule_pairs == HYCOL_MAX_CAPSULE_PAIRS,
+              "TriageOptions' max_capsules / max_capsule_pairs (hycol/triage.hpp) follow the firmware's capacities");
 
 std::string model_file_content(const std::string& path);
 
@@ -179,6 +187,42 @@ struct Builder {
     return c;
   }
 
+  // The capsules the model uses for a body: its `cover` when the triage chose
+  // one (a loose body, capsule_cover.hpp), else its one capsule.
+  std::vector<Capsule<double>> pairs_capsules(const std::string& body_name) {
+    const Capsule<double> one = pairs_capsule(body_name);
+    const std::string at = "capsules.links." + body_name + ".cover";
+    const json& e = pairs.at("capsules").at("links").at(body_name);
+    if (!e.contains("cover")) return {one};
+    if (robot.config.capsules.count(body_name)) stale(at + ": a pinned body has no cover");
+    std::vector<Capsule<double>> cover;
+    try {
+      const json& list = e.at("cover");
+      if (!list.is_array() || list.size() < 2) stale(at + ": expected a list of at least 2 capsules");
+      for (const json& k : list) {
+        Capsule<double> c;
+        if (k.at("a").size() != 3 || k.at("b").size() != 3) stale(at + ": a and b need 3 values");
+        for (int i = 0; i < 3; ++i) {
+          c.a[i] = k.at("a").at(static_cast<std::size_t>(i)).get<double>();
+          c.b[i] = k.at("b").at(static_cast<std::size_t>(i)).get<double>();
+        }
+        c.radius = k.at("radius").get<double>();
+        if (!(c.radius > 0) || !c.a.allFinite() || !c.b.allFinite()) stale(at + ": not a capsule");
+        cover.push_back(c);
+      }
+    } catch (const json::exception& ex) {
+      stale(at + ": " + ex.what());
+    }
+    const double excess =
+        cover_excess(cover, body_pieces(model, body(body_name), RobotCapsuleOptions{}.cover_max_edge));
+    if (excess > CapsuleFitOptions{}.tolerance) {
+      char buffer[64];
+      std::snprintf(buffer, sizeof buffer, "%.3g", excess);
+      stale(at + ": does not contain the body's geometry (excess " + std::string(buffer) + " m)");
+    }
+    return cover;
+  }
+
   // The link at the top of `link`'s fixed chain and `link`'s frame in it.
   int kinematic_body(int link, Eigen::Isometry3d& in_body) const {
     in_body = Eigen::Isometry3d::Identity();
@@ -241,8 +285,10 @@ struct Builder {
       SafetyCapsule c;
       c.body = model.links[static_cast<std::size_t>(link)].name;
       c.frame = model.links[static_cast<std::size_t>(link)].parent_joint < 0 ? -1 : frame_of_link.at(link);
-      c.capsule = pairs_capsule(c.body);
-      d.capsules.push_back(c);
+      for (const Capsule<double>& k : pairs_capsules(c.body)) {
+        c.capsule = k;
+        d.capsules.push_back(c);
+      }
     }
   }
 
@@ -507,23 +553,27 @@ SafetyModelDescription describe_safety_model(const Robot& robot, const std::stri
       if (n.size() > kMaxNameLength) throw InputError(d.pairs_path + ": pair name '" + n + "' is longer than 127 characters");
   if (capsule_pair_names.empty() && joint_space_names.empty())
     throw InputError(d.pairs_path + ": no pair of class capsule or joint_space: nothing for the firmware to check");
-  if (capsule_pair_names.size() > HYCOL_MAX_CAPSULE_PAIRS)
-    throw InputError(d.pairs_path + ": " + capacity_error("capsule pairs", capsule_pair_names.size(), "HYCOL_MAX_CAPSULE_PAIRS", HYCOL_MAX_CAPSULE_PAIRS));
   if (joint_space_names.size() > HYCOL_MAX_JOINT_SPACE_PAIRS)
     throw InputError(d.pairs_path + ": " + capacity_error("joint_space pairs", joint_space_names.size(),
                                                           "HYCOL_MAX_JOINT_SPACE_PAIRS", HYCOL_MAX_JOINT_SPACE_PAIRS));
-  if (capsule_links.size() > HYCOL_MAX_CAPSULES)
-    throw InputError(d.pairs_path + ": " + capacity_error("capsules (bodies of capsule pairs)", capsule_links.size(), "HYCOL_MAX_CAPSULES", HYCOL_MAX_CAPSULES));
-
   b.build_frames(capsule_links);
+  if (d.capsules.size() > HYCOL_MAX_CAPSULES)
+    throw InputError(d.pairs_path + ": " + capacity_error("capsules (of the bodies of capsule pairs, covers counted whole)",
+                                                          d.capsules.size(), "HYCOL_MAX_CAPSULES", HYCOL_MAX_CAPSULES));
   if (d.frames.size() > HYCOL_MAX_FRAMES)
     throw InputError(d.config_path + ": " + capacity_error("frames", d.frames.size(), "HYCOL_MAX_FRAMES", HYCOL_MAX_FRAMES));
-  std::map<std::string, int> capsule_of_body;
-  for (std::size_t i = 0; i < d.capsules.size(); ++i) capsule_of_body[d.capsules[i].body] = static_cast<int>(i);
+  // A body pair is every pair of their capsules (one each, unless a cover),
+  // all under the body pair's name.
+  std::map<std::string, std::vector<int>> capsules_of_body;
+  for (std::size_t i = 0; i < d.capsules.size(); ++i) capsules_of_body[d.capsules[i].body].push_back(static_cast<int>(i));
   for (const std::string& n : capsule_pair_names) {
     const std::size_t bar = n.find('|');
-    d.capsule_pairs.push_back({n, capsule_of_body.at(n.substr(0, bar)), capsule_of_body.at(n.substr(bar + 1))});
+    for (int ca : capsules_of_body.at(n.substr(0, bar)))
+      for (int cb : capsules_of_body.at(n.substr(bar + 1))) d.capsule_pairs.push_back({n, ca, cb});
   }
+  if (d.capsule_pairs.size() > HYCOL_MAX_CAPSULE_PAIRS)
+    throw InputError(d.pairs_path + ": " + capacity_error("capsule pairs (covers counted per capsule)", d.capsule_pairs.size(),
+                                                          "HYCOL_MAX_CAPSULE_PAIRS", HYCOL_MAX_CAPSULE_PAIRS));
   for (const std::string& n : joint_space_names) b.build_joint_space_pair(n);
   if (d.networks.size() > HYCOL_MAX_NETWORKS)
     throw InputError(b.models_dir + ": " + capacity_error("networks", d.networks.size(), "HYCOL_MAX_NETWORKS", HYCOL_MAX_NETWORKS));

@@ -46,7 +46,9 @@ struct PairTask {
 };
 
 struct Accumulator {
-  std::uint64_t collisions = 0, capsule_collisions = 0, false_positives = 0, false_negatives = 0;
+  std::uint64_t collisions = 0;
+  // Per combination of the two bodies' alternatives (CoverAlternative order).
+  std::vector<std::uint64_t> capsule_collisions, false_positives, false_negatives;
   std::uint64_t distance_samples = 0;
   double lower_bound_sum = 0;  // over the distance samples
   double min_distance = std::numeric_limits<double>::infinity();
@@ -104,6 +106,104 @@ void classify(const Model& model, const TriageOptions& o, PairReport& p) {
     else
       p.reason = "collides in " + percent(p.collision_rate) + " of samples; " + lost;
   }
+}
+
+struct AlternativeCounts {
+  std::vector<std::uint64_t> capsule_collisions, false_negatives;  // per alternative
+};
+
+std::size_t best_alternative(const PairReport& p) {
+  std::size_t best = 0;
+  for (std::size_t c = 1; c < p.alternatives.size(); ++c)
+    if (p.alternatives[c].false_positives < p.alternatives[best].false_positives) best = c;
+  return best;
+}
+
+void choose_alternative(PairReport& p, std::size_t c, const AlternativeCounts& counts) {
+  p.chosen = c;
+  p.capsule_collisions = counts.capsule_collisions[c];
+  p.capsule_false_negatives = counts.false_negatives[c];
+  p.capsule_false_positives = p.alternatives[c].false_positives;
+  p.capsule_false_positive_rate = p.alternatives[c].false_positive_rate;
+}
+
+// Per loose body: the fewest capsules within cover_gain_share of the one
+// capsule's loss from the best, over its capsule pairs (the other body as one
+// capsule); then, while the firmware's capacities are exceeded, the body whose
+// step down to fewer capsules costs least steps down.
+std::vector<BodyCover> choose_covers(const RobotCapsules& capsules, const TriageOptions& o,
+                                     const std::vector<PairReport>& reports) {
+  const std::size_t n = capsules.bodies.size();
+  std::vector<BodyCover> covers(n);
+  std::vector<bool> used(n, false);
+  for (std::size_t b = 0; b < n; ++b) covers[b].false_positives.assign(1 + capsules.fits[b].covers.size(), 0);
+  for (const PairReport& p : reports) {
+    if (p.cls != PairClass::Capsule) continue;
+    const auto a = static_cast<std::size_t>(p.body_a), b = static_cast<std::size_t>(p.body_b);
+    used[a] = used[b] = true;
+    const std::size_t nb = covers[b].false_positives.size();
+    for (std::size_t k = 0; k < covers[a].false_positives.size(); ++k)
+      covers[a].false_positives[k] += p.alternatives[k * nb].false_positives;
+    for (std::size_t k = 0; k < nb; ++k) covers[b].false_positives[k] += p.alternatives[k].false_positives;
+  }
+  for (BodyCover& c : covers) {
+    const auto& fp = c.false_positives;
+    const std::uint64_t best = *std::min_element(fp.begin(), fp.end());
+    const double tolerance = o.cover_gain_share * static_cast<double>(fp[0]);
+    while (static_cast<double>(fp[c.cover]) > static_cast<double>(best) + tolerance) ++c.cover;
+  }
+  auto count_of = [&](std::size_t b, std::size_t k) { return fit_alternative(capsules.fits[b], k).size(); };
+  for (std::size_t step = 0; step < 4 * n; ++step) {
+    std::size_t total_capsules = 0, total_pairs = 0;
+    for (std::size_t b = 0; b < n; ++b) total_capsules += used[b] ? count_of(b, covers[b].cover) : 0;
+    for (const PairReport& p : reports)
+      if (p.cls == PairClass::Capsule)
+        total_pairs += count_of(static_cast<std::size_t>(p.body_a), covers[static_cast<std::size_t>(p.body_a)].cover) *
+                       count_of(static_cast<std::size_t>(p.body_b), covers[static_cast<std::size_t>(p.body_b)].cover);
+    if (total_capsules <= o.max_capsules && total_pairs <= o.max_capsule_pairs) break;
+    std::size_t pick = n;
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < n; ++b) {
+      if (covers[b].cover == 0) continue;
+      const double cost = static_cast<double>(covers[b].false_positives[covers[b].cover - 1]) -
+                          static_cast<double>(covers[b].false_positives[covers[b].cover]);
+      if (cost < least) {
+        least = cost;
+        pick = b;
+      }
+    }
+    if (pick == n) break;  // every body at one capsule: the model's own check reports the capacity
+    --covers[pick].cover;
+  }
+  for (std::size_t b = 0; b < n; ++b) covers[b].capsules = count_of(b, covers[b].cover);
+  return covers;
+}
+
+// "base_link as 3 capsules (1: 29.78%, 2: 10.1%, 3: 4.2%, 4: 4.0%)", for the
+// pair's loose bodies, the other body as chosen.
+template <class Name>
+std::string alternatives_text(const PairReport& p, const Name& body_name) {
+  std::string out;
+  const std::size_t nb = [&] {
+    std::size_t m = 0;
+    for (const CoverAlternative& a : p.alternatives) m = std::max(m, a.cover_b + 1);
+    return m;
+  }();
+  const std::size_t na = p.alternatives.size() / nb;
+  const CoverAlternative& chosen = p.alternatives[p.chosen];
+  auto side = [&](int body, std::size_t count, bool is_a) {
+    std::string s = body_name(body) + " as " + std::to_string(is_a ? chosen.capsules_a : chosen.capsules_b) +
+                    " capsule" + ((is_a ? chosen.capsules_a : chosen.capsules_b) > 1 ? "s" : "") + " (";
+    for (std::size_t k = 0; k < count; ++k) {
+      const CoverAlternative& alt = p.alternatives[is_a ? k * nb + chosen.cover_b : chosen.cover_a * nb + k];
+      s += (k ? ", " : "") + std::to_string(is_a ? alt.capsules_a : alt.capsules_b) + ": " +
+           percent(alt.false_positive_rate);
+    }
+    return s + ")";
+  };
+  if (na > 1) out = side(p.body_a, na, true);
+  if (nb > 1) out += (out.empty() ? "" : "; ") + side(p.body_b, nb, false);
+  return out;
 }
 
 }  // namespace
@@ -164,6 +264,9 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
   std::mutex failure_mutex;
   std::string failure;
 
+  std::vector<std::size_t> alternatives(bodies.size());
+  for (std::size_t b = 0; b < bodies.size(); ++b) alternatives[b] = 1 + capsules.fits[b].covers.size();
+
   const unsigned threads = thread_count(options.threads, chunks);
   // One CollisionData per thread, reused by the distance phase.
   std::vector<CollisionData> cdatas;
@@ -174,7 +277,9 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
       Data data(model);
       Eigen::VectorXd q(model.nq());
       std::vector<fcl::AABBd> boxes(bodies.size());
-      std::vector<Capsule<double>> placed(bodies.size());
+      // Per body, per alternative: its capsules in the world.
+      std::vector<std::vector<std::vector<Capsule<double>>>> placed(bodies.size());
+      std::vector<double> combo_distance;
       for (std::uint64_t chunk = next++; chunk < chunks; chunk = next++) {
         std::mt19937_64 rng = chunk_generator(options.seed, chunk);
         std::vector<Accumulator>& acc = per_chunk[chunk];
@@ -189,25 +294,48 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
           cdata.update(data);
           for (std::size_t b = 0; b < bodies.size(); ++b) {
             boxes[b] = body_box(cdata, bodies[b]);
-            placed[b] = place(capsules.fits[b].capsule, data.link_placement[static_cast<std::size_t>(bodies[b].link)]);
+            const Eigen::Isometry3d& frame = data.link_placement[static_cast<std::size_t>(bodies[b].link)];
+            placed[b].resize(alternatives[b]);
+            for (std::size_t k = 0; k < alternatives[b]; ++k) {
+              placed[b][k].clear();
+              for (const Capsule<double>& c : fit_alternative(capsules.fits[b], k)) placed[b][k].push_back(place(c, frame));
+            }
           }
           for (std::size_t t = 0; t < tasks.size(); ++t) {
             const Body& A = bodies[static_cast<std::size_t>(tasks[t].a)];
             const Body& B = bodies[static_cast<std::size_t>(tasks[t].b)];
             Accumulator& a = acc[t];
             const double gap = box_distance(boxes[static_cast<std::size_t>(tasks[t].a)], boxes[static_cast<std::size_t>(tasks[t].b)]);
-            const double capsule_d =
-                capsule_distance(placed[static_cast<std::size_t>(tasks[t].a)], placed[static_cast<std::size_t>(tasks[t].b)])
-                    .distance;
-            const bool capsule_hit = capsule_d <= 0;
-            // The capsules contain the geometry, so their distance is a lower
-            // bound of the mesh distance: apart capsules mean apart meshes.
-            const bool maybe_hit = gap <= 0 && (capsule_hit || !options.trust_capsule_bounds);
+            const auto& alt_a = placed[static_cast<std::size_t>(tasks[t].a)];
+            const auto& alt_b = placed[static_cast<std::size_t>(tasks[t].b)];
+            const std::size_t combos = alt_a.size() * alt_b.size();
+            if (a.false_positives.empty()) {
+              a.capsule_collisions.assign(combos, 0);
+              a.false_positives.assign(combos, 0);
+              a.false_negatives.assign(combos, 0);
+            }
+            // Every alternative contains the geometry, so each one's distance
+            // is a lower bound of the mesh distance; the largest is the best.
+            combo_distance.assign(combos, 0.0);
+            double capsule_d = -std::numeric_limits<double>::infinity();
+            for (std::size_t ka = 0; ka < alt_a.size(); ++ka)
+              for (std::size_t kb = 0; kb < alt_b.size(); ++kb) {
+                double d = std::numeric_limits<double>::infinity();
+                for (const Capsule<double>& ca : alt_a[ka])
+                  for (const Capsule<double>& cb : alt_b[kb]) d = std::min(d, capsule_distance(ca, cb).distance);
+                combo_distance[ka * alt_b.size() + kb] = d;
+                capsule_d = std::max(capsule_d, d);
+              }
+            // Apart capsules mean apart meshes.
+            const bool maybe_hit = gap <= 0 && (capsule_d <= 0 || !options.trust_capsule_bounds);
             const bool hit = maybe_hit && collide_elements(cdata, A.elements, B.elements);
             a.collisions += hit;
-            a.capsule_collisions += capsule_hit;
-            a.false_positives += capsule_hit && !hit;
-            a.false_negatives += hit && !capsule_hit;
+            for (std::size_t c = 0; c < combos; ++c) {
+              const bool capsule_hit = combo_distance[c] <= 0;
+              a.capsule_collisions[c] += capsule_hit;
+              a.false_positives[c] += capsule_hit && !hit;
+              a.false_negatives[c] += hit && !capsule_hit;
+            }
             if (hit) collided[t] = true;
             const double lower_bound = std::max({0.0, gap, capsule_d});
             const bool distance_sample = s < options.distance_samples;
@@ -242,6 +370,7 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
 
   // Reduce in chunk order: the sums do not depend on which thread ran what.
   std::vector<PairReport> reports;
+  std::vector<AlternativeCounts> alt_counts;  // per report
   for (std::size_t t = 0; t < tasks.size(); ++t) {
     PairReport p;
     p.body_a = tasks[t].a;
@@ -251,12 +380,19 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
                               bodies[static_cast<std::size_t>(p.body_b)].link);
     p.samples = options.samples;
     Accumulator total;
+    const std::size_t nb = alternatives[static_cast<std::size_t>(p.body_b)];
+    const std::size_t combos = alternatives[static_cast<std::size_t>(p.body_a)] * nb;
+    total.capsule_collisions.assign(combos, 0);
+    total.false_positives.assign(combos, 0);
+    total.false_negatives.assign(combos, 0);
     for (const auto& chunk : per_chunk) {
       const Accumulator& a = chunk[t];
       total.collisions += a.collisions;
-      total.capsule_collisions += a.capsule_collisions;
-      total.false_positives += a.false_positives;
-      total.false_negatives += a.false_negatives;
+      for (std::size_t c = 0; c < combos && c < a.false_positives.size(); ++c) {
+        total.capsule_collisions[c] += a.capsule_collisions[c];
+        total.false_positives[c] += a.false_positives[c];
+        total.false_negatives[c] += a.false_negatives[c];
+      }
       total.distance_samples += a.distance_samples;
       total.lower_bound_sum += a.lower_bound_sum;
       total.min_distance = std::min(total.min_distance, a.min_distance);
@@ -268,11 +404,21 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
         total.distance_samples ? total.lower_bound_sum / static_cast<double>(total.distance_samples) : 0;
     p.mean_distance = -1;
     p.min_distance = total.collisions ? 0.0 : total.min_distance;
-    p.capsule_collisions = total.capsule_collisions;
-    p.capsule_false_positives = total.false_positives;
-    p.capsule_false_negatives = total.false_negatives;
     const std::uint64_t free = p.samples - p.collisions;
-    p.capsule_false_positive_rate = free ? static_cast<double>(total.false_positives) / static_cast<double>(free) : 0;
+    for (std::size_t c = 0; c < combos; ++c) {
+      CoverAlternative alt;
+      alt.cover_a = c / nb;
+      alt.cover_b = c % nb;
+      alt.capsules_a = fit_alternative(capsules.fits[static_cast<std::size_t>(p.body_a)], alt.cover_a).size();
+      alt.capsules_b = fit_alternative(capsules.fits[static_cast<std::size_t>(p.body_b)], alt.cover_b).size();
+      alt.false_positives = total.false_positives[c];
+      alt.false_negatives = total.false_negatives[c];
+      alt.false_positive_rate = free ? static_cast<double>(alt.false_positives) / static_cast<double>(free) : 0;
+      p.alternatives.push_back(alt);
+    }
+    alt_counts.push_back({total.capsule_collisions, total.false_negatives});
+    // Classified on the alternative that loses least; set to the chosen one below.
+    choose_alternative(p, best_alternative(p), alt_counts.back());
     reports.push_back(std::move(p));
   }
 
@@ -315,8 +461,17 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
     for (std::size_t s = 0; s < k; ++s) sum += exact[c * k + s];
     reports[candidates[c]].mean_distance = sum / static_cast<double>(k);
   }
-  for (PairReport& p : reports) {
-    classify(model, options, p);
+  for (PairReport& p : reports) classify(model, options, p);
+  result.covers = choose_covers(capsules, options, reports);
+  for (std::size_t t = 0; t < reports.size(); ++t) {
+    PairReport& p = reports[t];
+    const std::size_t nb = alternatives[static_cast<std::size_t>(p.body_b)];
+    choose_alternative(p,
+                       result.covers[static_cast<std::size_t>(p.body_a)].cover * nb +
+                           result.covers[static_cast<std::size_t>(p.body_b)].cover,
+                       alt_counts[t]);
+    if (p.cls == PairClass::Capsule || p.cls == PairClass::JointSpace) classify(model, options, p);
+    if (p.cls == PairClass::Capsule && p.alternatives.size() > 1) p.reason += "; " + alternatives_text(p, body_name);
     result.pairs.push_back(std::move(p));
   }
   return result;

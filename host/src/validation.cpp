@@ -33,6 +33,31 @@ struct ChunkCounts {
   std::vector<MissedExample> examples;
 };
 
+// The body pairs of a model: a cover's capsule pairs share their body pair's
+// name (safety_model.hpp), and a body pair's distance is the least of them.
+struct BodyPairs {
+  std::vector<std::string> names;       // first-appearance order
+  std::vector<std::string> classes;     // "capsule" | "joint_space", per name
+  std::vector<std::size_t> of_model_pair;
+
+  BodyPairs(const std::vector<std::string>& model_names, std::size_t capsule_pairs) {
+    std::map<std::string, std::size_t> index;
+    for (std::size_t p = 0; p < model_names.size(); ++p) {
+      const auto [it, inserted] = index.emplace(model_names[p], names.size());
+      if (inserted) {
+        names.push_back(model_names[p]);
+        classes.push_back(p < capsule_pairs ? "capsule" : "joint_space");
+      }
+      of_model_pair.push_back(it->second);
+    }
+  }
+  void reduce(const std::vector<double>& model_distance, std::vector<double>& distance) const {
+    distance.assign(names.size(), std::numeric_limits<double>::infinity());
+    for (std::size_t p = 0; p < model_distance.size(); ++p)
+      distance[of_model_pair[p]] = std::min(distance[of_model_pair[p]], model_distance[p]);
+  }
+};
+
 int body_named(const Model& model, const std::vector<Body>& bodies, const std::string& name,
                const std::string& pair) {
   for (std::size_t b = 0; b < bodies.size(); ++b)
@@ -47,7 +72,8 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
   const Model& model = robot.model;
   const FirmwareModel fw(d, options.path);
   const std::vector<Body> bodies = collision_bodies(model);
-  const std::vector<std::string>& names = fw.pair_names();
+  const BodyPairs body_pairs(fw.pair_names(), d.capsule_pairs.size());
+  const std::vector<std::string>& names = body_pairs.names;
   std::vector<PairBodies> pair_bodies;
   for (const std::string& name : names) {
     const std::size_t bar = name.find('|');
@@ -59,7 +85,6 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
     throw InputError(d.config_path + ": the model has " + std::to_string(d.joint_names.size()) +
                      " joints, the URDF " + std::to_string(model.nq()));
 
-  const std::size_t capsule_pairs = d.capsule_pairs.size();
   const std::uint64_t chunks = (options.samples + kChunk - 1) / kChunk;
   std::vector<ChunkCounts> per_chunk(chunks);
   const CollisionModel cmodel(model);
@@ -74,7 +99,7 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
       Data data(model);
       FirmwareModel::Scratch scratch(fw);
       Eigen::VectorXd q(model.nq());
-      std::vector<double> distance(names.size());
+      std::vector<double> model_distance(fw.pair_count()), distance;
       for (std::uint64_t chunk = next++; chunk < chunks; chunk = next++) {
         std::mt19937_64 rng = chunk_generator(options.seed, chunk);
         ChunkCounts& c = per_chunk[chunk];
@@ -85,7 +110,8 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
             const Interval& r = model.sampling_range[static_cast<std::size_t>(i)];
             q[i] = r.lower + (r.upper - r.lower) * uniform01(rng);
           }
-          fw.distances(q.data(), scratch, distance.data());
+          fw.distances(q.data(), scratch, model_distance.data());
+          body_pairs.reduce(model_distance, distance);
           forward_kinematics(model, data, q);
           cdata.update(data);
           bool any_hit = false, any_flag = false;
@@ -141,7 +167,7 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
   result.pairs.resize(names.size());
   for (std::size_t p = 0; p < names.size(); ++p) {
     result.pairs[p].name = names[p];
-    result.pairs[p].cls = p < capsule_pairs ? "capsule" : "joint_space";
+    result.pairs[p].cls = body_pairs.classes[p];
   }
   for (const ChunkCounts& c : per_chunk) {
     result.colliding += c.colliding;
@@ -171,7 +197,8 @@ TrajectoryResult check_trajectory(const Robot& robot, const SafetyModelDescripti
   const Model& model = robot.model;
   const FirmwareModel fw(d, FirmwarePath::Float);
   const std::vector<Body> bodies = collision_bodies(model);
-  const std::vector<std::string>& names = fw.pair_names();
+  const BodyPairs body_pairs(fw.pair_names(), d.capsule_pairs.size());
+  const std::vector<std::string>& names = body_pairs.names;
   std::vector<PairBodies> pair_bodies;
   for (const std::string& name : names) {
     const std::size_t bar = name.find('|');
@@ -188,11 +215,12 @@ TrajectoryResult check_trajectory(const Robot& robot, const SafetyModelDescripti
   CollisionData cdata(cmodel);
   Data data(model);
   FirmwareModel::Scratch scratch(fw);
-  std::vector<double> distance(names.size());
+  std::vector<double> model_distance(fw.pair_count()), distance;
   Eigen::VectorXd q(model.nq());
   for (const std::vector<double>& row : rows) {
     for (int i = 0; i < model.nq(); ++i) q[i] = row[static_cast<std::size_t>(i)];
-    fw.distances(row.data(), scratch, distance.data());
+    fw.distances(row.data(), scratch, model_distance.data());
+    body_pairs.reduce(model_distance, distance);
     forward_kinematics(model, data, q);
     cdata.update(data);
     bool any = false;

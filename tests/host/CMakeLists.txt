@@ -36,7 +36,8 @@ hycol_add_test(test_model model test_meshes.cpp test_robot_config.cpp test_resou
 hycol_add_test(test_collision collision test_fcl_primitives.cpp test_collision_solo12.cpp)
 hycol_add_test(test_cli cli test_cli_errors.cpp test_cli_fk.cpp test_cli_collide.cpp)
 hycol_add_test(test_shared_data data test_shared_data.cpp)
-hycol_add_test(test_capsules capsules test_capsule_distance.cpp test_capsule_jacobian.cpp test_capsule_fit.cpp)
+hycol_add_test(test_capsules capsules test_capsule_distance.cpp test_capsule_jacobian.cpp test_capsule_fit.cpp
+  test_capsule_cover.cpp)
 hycol_add_test(test_triage triage test_bodies.cpp test_triage.cpp test_conservative.cpp)
 hycol_add_test(test_firmware firmware test_fw_mlp.cpp test_fw_fast_math.cpp test_fw_fixed_math.cpp
   test_fw_fixed_model.cpp)

@@ -60,8 +60,9 @@ extern "C" {
 #endif
 
 /* Capacities of the scratch state (hycol_data_*), compile-time: they size
- * its RAM (Solo-12 needs 12 joints, 12 frames, 13 capsules, 36 capsule pairs,
- * 1 network, 4 joint-space pairs). */
+ * its RAM (Solo-12 needs 12 joints, 12 frames, 16 capsules and 48 capsule
+ * pairs since its base is covered by 4 capsules (#9: the triage's covers stay
+ * within these two), 1 network, 4 joint-space pairs). */
 #define HYCOL_MAX_JOINTS 16
 #define HYCOL_MAX_FRAMES 16
 #define HYCOL_MAX_DEPTH 8 /* frames on the path from the root to any frame */

@@ -34,12 +34,24 @@ struct CapsuleFitOptions {
   unsigned max_evaluations = 20000;
 };
 
+// Covers of several capsules (capsule_cover.hpp) are fitted for a body whose
+// capsule is loose: capsule volume above `loose_ratio` times its hull's.
+struct RobotCapsuleOptions {
+  CapsuleFitOptions fit;
+  double loose_ratio = 3.5;
+  std::size_t max_cover = 4;      // capsules in the largest cover tried
+  double cover_max_edge = 0.01;   // m: pieces of the covers (capsule_cover.hpp)
+};
+
 struct CapsuleFit {
   Capsule<double> capsule;
   bool pinned = false;            // taken from the robot config, not fitted
   double volume = 0;              // capsule volume (m^3)
   double hull_volume = 0;         // convex hull volume of the body's geometry (m^3)
   double excess = 0;              // containment_excess of the capsule (<= 0 when it contains)
+  // Loose, unpinned bodies only: covers[i] has i + 2 capsules (each contains
+  // every piece of the body in one of its capsules). The triage chooses.
+  std::vector<std::vector<Capsule<double>>> covers;
 };
 
 // Least-volume capsule containing `points` (NLopt, from a principal-axis
@@ -61,6 +73,9 @@ struct RobotCapsules {
 // Fitted for every body, or taken from the config's `capsules` where pinned
 // (a pinned capsule that does not contain its geometry is an InputError naming
 // the config line, since it would not be conservative).
-RobotCapsules robot_capsules(const Robot& robot, const CapsuleFitOptions& options = {});
+RobotCapsules robot_capsules(const Robot& robot, const RobotCapsuleOptions& options = {});
+
+// The capsules of alternative `k` of a fit: 0 is the one capsule, k >= 1 is covers[k - 1].
+std::vector<Capsule<double>> fit_alternative(const CapsuleFit& fit, std::size_t k);
 
 }  // namespace hycol

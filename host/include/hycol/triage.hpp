@@ -37,6 +37,23 @@ struct TriageOptions {
   // sample whose bounding boxes meet is tested on the meshes, which makes the
   // capsule false-negative count an independent check of conservativeness.
   bool trust_capsule_bounds = true;
+  // A loose body's cover (CapsuleFit::covers) is taken only where it cuts the
+  // free range its capsule pairs lose by more than this share of the one
+  // capsule's loss; among covers within that share of the best, the smallest.
+  double cover_gain_share = 0.05;
+  // The firmware's capacities (HYCOL_MAX_CAPSULES, HYCOL_MAX_CAPSULE_PAIRS):
+  // covers that would exceed them are not taken.
+  std::size_t max_capsules = 16, max_capsule_pairs = 48;
+};
+
+// One way of modelling a pair: alternative `cover_a` of body A's fit and
+// `cover_b` of B's (fit_alternative: 0 is the one capsule).
+struct CoverAlternative {
+  std::size_t cover_a = 0, cover_b = 0;
+  std::size_t capsules_a = 1, capsules_b = 1;
+  std::uint64_t false_positives = 0;
+  std::uint64_t false_negatives = 0;          // meshes collide, these capsules do not (must be 0)
+  double false_positive_rate = 0;             // over the samples where the meshes are free
 };
 
 struct PairReport {
@@ -58,7 +75,20 @@ struct PairReport {
   std::uint64_t capsule_false_positives = 0;  // capsules collide, meshes do not
   std::uint64_t capsule_false_negatives = 0;  // meshes collide, capsules do not (must be 0)
   double capsule_false_positive_rate = 0;     // over the samples where the meshes are free
+  // Every combination of the two bodies' alternatives (one entry when neither
+  // is loose); the capsule_* figures above are those of the chosen one.
+  std::vector<CoverAlternative> alternatives;
+  std::size_t chosen = 0;                     // index into alternatives
   std::string reason;
+};
+
+// The triage's choice for a body: alternative `cover` of its fit (0: one capsule).
+struct BodyCover {
+  std::size_t cover = 0;
+  std::size_t capsules = 1;
+  // Per alternative of the body: free-range samples its capsule pairs lose,
+  // summed over those pairs (the other bodies as one capsule each).
+  std::vector<std::uint64_t> false_positives;
 };
 
 struct DisabledPair {
@@ -70,6 +100,7 @@ struct TriageResult {
   TriageOptions options;
   std::vector<PairReport> pairs;        // name order
   std::vector<DisabledPair> disabled;   // name order
+  std::vector<BodyCover> covers;        // per body of RobotCapsules::bodies
 };
 
 using TriageProgress = std::function<void(std::uint64_t done, std::uint64_t total)>;

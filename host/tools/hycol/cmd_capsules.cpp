@@ -4,7 +4,8 @@
 //
 // JSON: {"links": {"BODY": {"a": [x, y, z], "b": [x, y, z], "radius": r,
 //         "length", "volume", "hull_volume", "volume_ratio" (capsule / hull),
-//         "pinned", "excess"}},
+//         "pinned", "excess",
+//         "covers" (loose bodies only): [{"capsules": [{"a", "b", "radius"}], "volume"}]}},
 //        "reference": {"BODY": {"a", "b", "radius", "volume", "excess",
 //         "contains", "radius_difference" (capsule - reference),
 //         "a_distance", "b_distance" (ends paired with the nearer reference end),
@@ -111,6 +112,19 @@ json to_json(const Report& r) {
                          {"volume_ratio", number_or_null(fit.hull_volume > 0 ? fit.volume / fit.hull_volume : kNaN)},
                          {"pinned", fit.pinned},
                          {"excess", fit.excess}};
+    if (!fit.covers.empty()) {
+      json covers = json::array();
+      for (const auto& cover : fit.covers) {
+        json capsules = json::array();
+        double volume = 0;
+        for (const Capsule<double>& c : cover) {
+          capsules.push_back({{"a", vec(c.a)}, {"b", vec(c.b)}, {"radius", c.radius}});
+          volume += capsule_volume(c);
+        }
+        covers.push_back({{"capsules", capsules}, {"volume", volume}});
+      }
+      links[r.names[i]]["covers"] = covers;
+    }
     if (!r.comparisons[i]) continue;
     const Comparison& c = *r.comparisons[i];
     const Capsule<double>& ref = c.reference->capsule;
@@ -145,6 +159,25 @@ void print_text(const Robot& robot, const Report& r) {
                 ratio.c_str(), fit.pinned ? "pinned" : "fitted", fmt(fit.excess, 3).c_str());
   }
   bool header = false;
+  for (std::size_t i = 0; i < r.names.size(); ++i) {
+    const CapsuleFit& fit = r.capsules.fits[i];
+    if (fit.covers.empty()) continue;
+    if (!header) {
+      std::printf("\nloose bodies (capsule above %s x its hull): covers of several capsules, each piece of the body in one\n",
+                  fmt(RobotCapsuleOptions{}.loose_ratio, 3).c_str());
+      header = true;
+    }
+    for (const auto& cover : fit.covers) {
+      double volume = 0;
+      for (const Capsule<double>& c : cover) volume += capsule_volume(c);
+      std::printf("  %-16s %zu capsules, volume %s m^3 (cover/hull %s)\n", r.names[i].c_str(), cover.size(),
+                  fmt(volume, 4).c_str(), fit.hull_volume > 0 ? fmt(volume / fit.hull_volume, 4).c_str() : "-");
+      for (const Capsule<double>& c : cover)
+        std::printf("  %-16s   a %s b %s radius %s\n", "", vec_text(c.a).c_str(), vec_text(c.b).c_str(),
+                    fmt(c.radius, 5).c_str());
+    }
+  }
+  header = false;
   for (std::size_t i = 0; i < r.names.size(); ++i) {
     if (!r.comparisons[i]) continue;
     if (!header) {

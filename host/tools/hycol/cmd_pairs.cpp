@@ -34,7 +34,8 @@ json to_json(const Robot& robot, const RobotCapsules& capsules, const TriageResu
                     {"always_rate", r.options.always_rate},
                     {"close_mean_distance", r.options.close_mean_distance},
                     {"max_joint_space_joints", r.options.max_joint_space_joints},
-                    {"capsule_cost_share", r.options.capsule_cost_share}};
+                    {"capsule_cost_share", r.options.capsule_cost_share},
+                    {"cover_gain_share", r.options.cover_gain_share}};
   out["joints"] = json::array();
   for (int q = 0; q < m.nq(); ++q) out["joints"].push_back(m.actuated_joint(q).name);
   out["pairs"] = json::array();
@@ -52,13 +53,36 @@ json to_json(const Robot& robot, const RobotCapsules& capsules, const TriageResu
                             {"min_distance", p.min_distance},
                             {"collisions", p.collisions},
                             {"reason", p.reason}});
+    if (p.alternatives.size() > 1) {
+      json alternatives = json::array();
+      for (const CoverAlternative& a : p.alternatives)
+        alternatives.push_back({{"capsules_a", a.capsules_a},
+                                {"capsules_b", a.capsules_b},
+                                {"false_positive_rate", a.false_positive_rate}});
+      out["pairs"].back()["capsule_alternatives"] = alternatives;
+    }
   }
   out["disabled"] = json::array();
   for (const DisabledPair& d : r.disabled) out["disabled"].push_back({{"name", d.name}, {"reason", d.reason}});
   json links = json::object();
   for (std::size_t b = 0; b < capsules.bodies.size(); ++b) {
-    json c = capsule_json(capsules.fits[b].capsule);
-    c["pinned"] = capsules.fits[b].pinned;
+    const CapsuleFit& fit = capsules.fits[b];
+    json c = capsule_json(fit.capsule);
+    c["pinned"] = fit.pinned;
+    // A loose body: the covers tried, and the one the model uses ("cover").
+    if (!fit.covers.empty()) {
+      const BodyCover& chosen = r.covers[b];
+      json alternatives = json::array();
+      for (std::size_t k = 0; k < chosen.false_positives.size(); ++k)
+        alternatives.push_back({{"capsules", fit_alternative(fit, k).size()},
+                                {"false_positives", chosen.false_positives[k]}});
+      c["cover_alternatives"] = alternatives;
+      if (chosen.cover > 0) {
+        json cover = json::array();
+        for (const Capsule<double>& k : fit_alternative(fit, chosen.cover)) cover.push_back(capsule_json(k));
+        c["cover"] = cover;
+      }
+    }
     links[m.links[static_cast<std::size_t>(capsules.bodies[b].link)].name] = c;
   }
   out["capsules"] = {{"links", links}};
