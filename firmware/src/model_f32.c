@@ -214,7 +214,21 @@ static void place_capsules(const hycol_model_f32* m, hycol_data_f32* d) {
     }
     for (uint32_t k = 0; k < 3u; ++k) d->capsule_axis[i][k] = b[k] - d->capsule_a[i][k];
     d->capsule_length2[i] = dot3(d->capsule_axis[i], d->capsule_axis[i]);
+    for (uint32_t k = 0; k < 3u; ++k) d->capsule_center[i][k] = d->capsule_a[i][k] + 0.5f * d->capsule_axis[i][k];
+    d->capsule_reach[i] = 0.5f * sqrtf(d->capsule_length2[i]) + c->radius;
   }
+}
+
+/* The broad phase: every point of a capsule lies within its reach of its
+ * centre, so |c_b - c_a| - reach_a - reach_b never exceeds the capsules'
+ * distance. When that bound already clears d0 the pair cannot be active and
+ * the exact distance (~10x the instructions) is skipped; the bound stands in
+ * for it. */
+static float sphere_bound(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair) {
+  const uint32_t ia = m->capsule_pairs[pair].capsule_a, ib = m->capsule_pairs[pair].capsule_b;
+  float between[3];
+  for (uint32_t k = 0; k < 3u; ++k) between[k] = d->capsule_center[ib][k] - d->capsule_center[ia][k];
+  return sqrtf(dot3(between, between)) - (d->capsule_reach[ia] + d->capsule_reach[ib]);
 }
 
 /* Squared-length floor under which a segment is a point: sqrt(FLT_MIN) / FLT_EPSILON. */
@@ -296,7 +310,10 @@ static float max_abs3(const float* v, float m) {
  * the scale need not be computed on the common path. */
 #define NORMAL_CHECK_DISTANCE 1e-4f
 
-static void capsule_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t pair) {
+/* The exact distance of capsule pair `pair`, with its witness points and
+ * normal (into the caller's arrays: the data's, or a culled pair's on demand). */
+static float capsule_pair(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, float* witness_a,
+                          float* witness_b, float* n) {
   const uint32_t ia = m->capsule_pairs[pair].capsule_a, ib = m->capsule_pairs[pair].capsule_b;
   const float *a0 = d->capsule_a[ia], *d1 = d->capsule_axis[ia], *b0 = d->capsule_a[ib], *d2 = d->capsule_axis[ib];
   const float la = d->capsule_length2[ia], le = d->capsule_length2[ib];
@@ -318,7 +335,6 @@ static void capsule_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t p
     const float threshold = 4.0f * FLT_EPSILON * scale;
     separated = dist > (threshold > SQRT_FLT_MIN ? threshold : SQRT_FLT_MIN);
   }
-  float* n = d->normal[pair];
   if (separated) {
     const float inverse = 1.0f / dist;
     for (uint32_t k = 0; k < 3u; ++k) n[k] = diff[k] * inverse;
@@ -340,10 +356,19 @@ static void capsule_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t p
     }
   }
   const float ra = m->capsules[ia].radius, rb = m->capsules[ib].radius;
-  d->distance[pair] = dist - (ra + rb);
   for (uint32_t k = 0; k < 3u; ++k) {
-    d->witness_a[pair][k] = s1[k] + ra * n[k];
-    d->witness_b[pair][k] = s2[k] - rb * n[k];
+    witness_a[k] = s1[k] + ra * n[k];
+    witness_b[k] = s2[k] - rb * n[k];
+  }
+  return dist - (ra + rb);
+}
+
+static void capsule_pairs(const hycol_model_f32* m, hycol_data_f32* d) {
+  const float d0 = m->capsule_gains.d0;
+  for (uint32_t i = 0; i < m->capsule_pair_count; ++i) {
+    const float bound = sphere_bound(m, d, i);
+    d->culled[i] = bound > d0 ? 1u : 0u;
+    d->distance[i] = d->culled[i] ? bound : capsule_pair(m, d, i, d->witness_a[i], d->witness_b[i], d->normal[i]);
   }
 }
 
@@ -395,12 +420,18 @@ static void add_point_terms(const hycol_model_f32* m, const hycol_data_f32* d, u
   }
 }
 
+static void capsule_terms(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, const float* witness_a,
+                          const float* witness_b, const float* n, sparse_row* row) {
+  const hycol_capsule_pair* cp = &m->capsule_pairs[pair];
+  row->count = 0u;
+  add_point_terms(m, d, m->capsules[cp->capsule_b].frame, witness_b, n, 1.0f, row);
+  add_point_terms(m, d, m->capsules[cp->capsule_a].frame, witness_a, n, -1.0f, row);
+}
+
 static void jacobian_terms(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, sparse_row* row) {
   row->count = 0u;
   if (pair < m->capsule_pair_count) {
-    const hycol_capsule_pair* cp = &m->capsule_pairs[pair];
-    add_point_terms(m, d, m->capsules[cp->capsule_b].frame, d->witness_b[pair], d->normal[pair], 1.0f, row);
-    add_point_terms(m, d, m->capsules[cp->capsule_a].frame, d->witness_a[pair], d->normal[pair], -1.0f, row);
+    capsule_terms(m, d, pair, d->witness_a[pair], d->witness_b[pair], d->normal[pair], row);
   } else {
     const uint32_t index = pair - m->capsule_pair_count;
     const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
@@ -428,7 +459,13 @@ int32_t hycol_pair_jacobian_f32(const hycol_model_f32* m, const hycol_data_f32* 
   if (d->validated != m && !tables_ok(m)) return HYCOL_ERROR_MODEL;
   if (pair >= (uint32_t)m->capsule_pair_count + m->joint_space_pair_count) return HYCOL_ERROR_ARGUMENT;
   sparse_row terms;
-  jacobian_terms(m, d, pair, &terms);
+  if (pair < m->capsule_pair_count && d->culled[pair]) { /* culled: no witness points yet */
+    float witness_a[3], witness_b[3], n[3];
+    (void)capsule_pair(m, d, pair, witness_a, witness_b, n);
+    capsule_terms(m, d, pair, witness_a, witness_b, n, &terms);
+  } else {
+    jacobian_terms(m, d, pair, &terms);
+  }
   if (pair >= m->capsule_pair_count &&
       !(d->distance[pair] < m->joint_space_gains.d0)) { /* inactive: no gradient yet */
     const int32_t rc = joint_space_gradient(m, d, pair - m->capsule_pair_count, terms.value);
@@ -468,7 +505,7 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
   for (uint32_t j = 0; j < m->joint_count; ++j) d->q[j] = q[j];
   forward_kinematics(m, d, q);
   place_capsules(m, d);
-  for (uint32_t i = 0; i < m->capsule_pair_count; ++i) capsule_pair(m, d, i);
+  capsule_pairs(m, d);
   for (uint32_t i = 0; i < m->joint_space_pair_count; ++i) {
     const int32_t rc = joint_space_pair(m, d, i, q);
     if (rc != HYCOL_OK) return fail(d, rc);

@@ -385,6 +385,31 @@ static void forward_kinematics(const hycol_model_q* m, hycol_data_q* d, const in
   }
 }
 
+/* Components of the broad phase's vectors stay below 2^31 Q27 LSBs (16 m),
+ * so that a squared length, three squares, fits a uint64; a capsule or a
+ * pair beyond it (only saturated coordinates reach it) takes the exact path. */
+#define BOUND_LIMIT ((int64_t)1 << 31)
+
+/* The bounding sphere of capsule i, conservative in Q27: the centre (a + b) / 2
+ * truncated (within 1/2 LSB), the reach |b - a| / 2 + r rounded up by 2 LSBs
+ * (the floor of the square root, the halving and the centre's error); -1
+ * when the capsule is too long for the broad phase. */
+static void bound_capsule(const hycol_model_q* m, hycol_data_q* d, uint32_t i) {
+  const int32_t *a = d->capsule_a[i], *b = d->capsule_b[i];
+  uint64_t length2 = 0u;
+  int fits = 1;
+  for (uint32_t k = 0; k < 3u; ++k) {
+    const int64_t e = (int64_t)b[k] - a[k];
+    if (e >= BOUND_LIMIT || e <= -BOUND_LIMIT)
+      fits = 0;
+    else
+      length2 += (uint64_t)(e * e);
+    d->capsule_center[i][k] = (int32_t)(((int64_t)a[k] + b[k]) / 2);
+  }
+  const int32_t radius = hycol_rescale_sat_s32(m->capsules[i].radius, m->capsule_frac, HYCOL_Q_LENGTH_FRAC);
+  d->capsule_reach[i] = fits ? hycol_sat_s32((int64_t)(hycol_isqrt_u64(length2) / 2u) + 2 + radius) : -1;
+}
+
 static void place_capsules(const hycol_model_q* m, hycol_data_q* d) {
   for (uint32_t i = 0; i < m->capsule_count; ++i) {
     const hycol_capsule_q* c = &m->capsules[i];
@@ -397,6 +422,7 @@ static void place_capsules(const hycol_model_q* m, hycol_data_q* d) {
       transform(d->frame_r[c->frame], d->frame_p[c->frame], c->a, m->capsule_frac, d->capsule_a[i]);
       transform(d->frame_r[c->frame], d->frame_p[c->frame], c->b, m->capsule_frac, d->capsule_b[i]);
     }
+    bound_capsule(m, d, i);
   }
 }
 
@@ -570,7 +596,26 @@ static int32_t along(int32_t p, int32_t q, hycol_q30_t t) {
   return (int32_t)(p + hycol_shift_round_s64(((int64_t)q - p) * t, 30u)); /* |q - p| t < 2^62 */
 }
 
-static void capsule_pair(const hycol_model_q* m, hycol_data_q* d, uint32_t pair) {
+/* The broad phase (see the float path): into *bound the bounding spheres'
+ * distance, a lower bound of the capsules' (the square root's floor keeps it
+ * one); 0 when a sphere is missing or the centres are beyond BOUND_LIMIT. */
+static int sphere_bound(const hycol_model_q* m, const hycol_data_q* d, uint32_t pair, int32_t* bound) {
+  const uint32_t ia = m->capsule_pairs[pair].capsule_a, ib = m->capsule_pairs[pair].capsule_b;
+  if (d->capsule_reach[ia] < 0 || d->capsule_reach[ib] < 0) return 0;
+  uint64_t between2 = 0u;
+  for (uint32_t k = 0; k < 3u; ++k) {
+    const int64_t e = (int64_t)d->capsule_center[ib][k] - d->capsule_center[ia][k];
+    if (e >= BOUND_LIMIT || e <= -BOUND_LIMIT) return 0;
+    between2 += (uint64_t)(e * e);
+  }
+  *bound = hycol_sat_s32((int64_t)hycol_isqrt_u64(between2) - d->capsule_reach[ia] - d->capsule_reach[ib]);
+  return 1;
+}
+
+/* The exact distance of capsule pair `pair` with its witness points and
+ * normal (into the caller's arrays: the data's, or a culled pair's on demand). */
+static int32_t capsule_pair(const hycol_model_q* m, const hycol_data_q* d, uint32_t pair, int32_t* witness_a,
+                            int32_t* witness_b, int32_t* n) {
   const uint32_t ia = m->capsule_pairs[pair].capsule_a, ib = m->capsule_pairs[pair].capsule_b;
   const int32_t *a0 = d->capsule_a[ia], *a1 = d->capsule_b[ia], *b0 = d->capsule_a[ib], *b1 = d->capsule_b[ib];
   segment_closest_points cp;
@@ -585,7 +630,6 @@ static void capsule_pair(const hycol_model_q* m, hycol_data_q* d, uint32_t pair)
   const uint64_t norm = hycol_vec3_normalize_q30(cp.between, unit);
   const uint32_t down = 30u - cp.shift;
   const uint64_t dist = (norm >> down) + ((norm >> (down - 1u)) & 1u);
-  int32_t* n = d->normal[pair];
   if (dist > INTERSECT_THRESHOLD_Q27) {
     /* The direction of s2 - s1 is good to ~2^-30 segment length / dist
      * (the Q30 parameters); close to crossing, and when the points are
@@ -600,10 +644,18 @@ static void capsule_pair(const hycol_model_q* m, hycol_data_q* d, uint32_t pair)
   }
   const int32_t ra = hycol_rescale_sat_s32(m->capsules[ia].radius, m->capsule_frac, HYCOL_Q_LENGTH_FRAC);
   const int32_t rb = hycol_rescale_sat_s32(m->capsules[ib].radius, m->capsule_frac, HYCOL_Q_LENGTH_FRAC);
-  d->distance[pair] = hycol_sat_s32((int64_t)dist - ra - rb);
   for (uint32_t k = 0; k < 3u; ++k) {
-    d->witness_a[pair][k] = hycol_sat_s32(s1[k] + hycol_shift_round_s64((int64_t)ra * n[k], 30u));
-    d->witness_b[pair][k] = hycol_sat_s32(s2[k] - hycol_shift_round_s64((int64_t)rb * n[k], 30u));
+    witness_a[k] = hycol_sat_s32(s1[k] + hycol_shift_round_s64((int64_t)ra * n[k], 30u));
+    witness_b[k] = hycol_sat_s32(s2[k] - hycol_shift_round_s64((int64_t)rb * n[k], 30u));
+  }
+  return hycol_sat_s32((int64_t)dist - ra - rb);
+}
+
+static void capsule_pairs(const hycol_model_q* m, hycol_data_q* d, int32_t d0) {
+  for (uint32_t i = 0; i < m->capsule_pair_count; ++i) {
+    int32_t bound = 0;
+    d->culled[i] = sphere_bound(m, d, i, &bound) && bound > d0 ? 1u : 0u;
+    d->distance[i] = d->culled[i] ? bound : capsule_pair(m, d, i, d->witness_a[i], d->witness_b[i], d->normal[i]);
   }
 }
 
@@ -670,8 +722,16 @@ static void jacobian_row(const hycol_model_q* m, const hycol_data_q* d, uint32_t
   if (pair < m->capsule_pair_count) {
     const hycol_capsule_pair* cp = &m->capsule_pairs[pair];
     const uint32_t frame_a = m->capsules[cp->capsule_a].frame, frame_b = m->capsules[cp->capsule_b].frame;
-    add_point_terms(m, d, frame_b, frame_a, d->witness_b[pair], d->normal[pair], 1, sum);
-    add_point_terms(m, d, frame_a, frame_b, d->witness_a[pair], d->normal[pair], -1, sum);
+    int32_t witness_a[3], witness_b[3], normal[3];
+    const int32_t *wa = d->witness_a[pair], *wb = d->witness_b[pair], *n = d->normal[pair];
+    if (d->culled[pair]) { /* culled: no witness points yet */
+      (void)capsule_pair(m, d, pair, witness_a, witness_b, normal);
+      wa = witness_a;
+      wb = witness_b;
+      n = normal;
+    }
+    add_point_terms(m, d, frame_b, frame_a, wb, n, 1, sum);
+    add_point_terms(m, d, frame_a, frame_b, wa, n, -1, sum);
   } else {
     const uint32_t index = pair - m->capsule_pair_count;
     const hycol_joint_space_pair_q* p = &m->joint_space_pairs[index];
@@ -735,9 +795,12 @@ int32_t hycol_evaluate_q(const hycol_model_q* m, hycol_data_q* d, const int32_t*
   for (uint32_t j = 0; v != 0 && j < m->joint_count; ++j)
     if (v[j] > MAX_ABS_V_Q20 || v[j] < -MAX_ABS_V_Q20) return fail(d, HYCOL_ERROR_INPUT);
 
+  const int32_t d0_capsule = hycol_rescale_sat_s32(m->capsule_gains.d0, m->capsule_gains.d0_frac, HYCOL_Q_DISTANCE_FRAC);
+  const int32_t d0_joint_space =
+      hycol_rescale_sat_s32(m->joint_space_gains.d0, m->joint_space_gains.d0_frac, HYCOL_Q_DISTANCE_FRAC);
   forward_kinematics(m, d, q);
   place_capsules(m, d);
-  for (uint32_t i = 0; i < m->capsule_pair_count; ++i) capsule_pair(m, d, i);
+  capsule_pairs(m, d, d0_capsule);
   for (uint32_t i = 0; i < m->joint_space_pair_count; ++i) {
     const int32_t rc = joint_space_pair(m, d, i, q);
     if (rc != HYCOL_OK) return fail(d, rc);
@@ -749,9 +812,6 @@ int32_t hycol_evaluate_q(const hycol_model_q* m, hycol_data_q* d, const int32_t*
     d->clearance[j] = CLEARANCE_ONE;
     d->away[j] = 0;
   }
-  const int32_t d0_capsule = hycol_rescale_sat_s32(m->capsule_gains.d0, m->capsule_gains.d0_frac, HYCOL_Q_DISTANCE_FRAC);
-  const int32_t d0_joint_space =
-      hycol_rescale_sat_s32(m->joint_space_gains.d0, m->joint_space_gains.d0_frac, HYCOL_Q_DISTANCE_FRAC);
   const uint32_t pairs = (uint32_t)m->capsule_pair_count + m->joint_space_pair_count;
   uint8_t active_count = 0u;
   for (uint32_t i = 0; i < pairs; ++i) {

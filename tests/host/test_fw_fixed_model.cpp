@@ -343,6 +343,7 @@ struct Worst {
          reference_torque_excess = 0;
   int samples = 0, active_mismatches = 0, compared_torques = 0, saturated_samples = 0, active_samples = 0,
       ill_conditioned_pairs = 0, ill_conditioned_torques = 0;
+  long culled_q = 0, culled_f = 0;  // capsule pairs the broad phase culled, per path
 };
 
 constexpr double kCapsuleDistanceBound = 1e-3;      // m
@@ -459,9 +460,6 @@ void compare(const hycol_model_f32& mf, const hycol_model_q& mq, int samples, st
         ASSERT_LE(ej, kJointSpaceJacobianBound) << "pair " << i << " sample " << t;
         continue;
       }
-      w.capsule_distance = std::fmax(w.capsule_distance, e);
-      ASSERT_LE(e, kCapsuleDistanceBound) << "pair " << i << " sample " << t;
-
       // Against double precision on the fixed path's own world capsules.
       const hycol_capsule_pair& cp = mq.capsule_pairs[ii];
       const auto c1 = world_capsule(dq, cp.capsule_a, static_cast<double>(mf.capsules[cp.capsule_a].radius));
@@ -473,12 +471,31 @@ void compare(const hycol_model_f32& mf, const hycol_model_q& mq, int samples, st
       reference_d[ii] = ref.distance;
       reference_j[ii] = reference_jacobian(mq, dq, mq.capsules[cp.capsule_a].frame, mq.capsules[cp.capsule_b].frame,
                                            ref.p1, ref.p2, ref.normal);
-      const double er = std::fabs(dq.distance[ii] * kQ27 - ref.distance);
-      w.reference_distance = std::fmax(w.reference_distance, er);
-      ASSERT_LE(er, kReferenceDistanceBound) << "pair " << i << " sample " << t;
+      // The broad phase: a culled pair's distance is its bounding spheres',
+      // below the exact one and above d0 (the Jacobian, computed on demand,
+      // is compared below as any other); no witness points to compare.
+      const bool culled = dq.culled[ii] != 0u || df.culled[ii] != 0u;
+      const double d0 = static_cast<double>(mf.capsule_gains.d0);
+      if (dq.culled[ii] != 0u) {
+        ++w.culled_q;
+        ASSERT_LE(dq.distance[ii] * kQ27, ref.distance + kReferenceDistanceBound) << "pair " << i << " sample " << t;
+        ASSERT_GT(dq.distance[ii] * kQ27, d0) << "pair " << i << " sample " << t;
+      }
+      if (df.culled[ii] != 0u) {
+        ++w.culled_f;
+        ASSERT_LE(static_cast<double>(df.distance[ii]), ref.distance + kCapsuleDistanceBound) << "pair " << i << " sample " << t;
+        ASSERT_GT(static_cast<double>(df.distance[ii]), d0) << "pair " << i << " sample " << t;
+      }
+      if (!culled) {
+        w.capsule_distance = std::fmax(w.capsule_distance, e);
+        ASSERT_LE(e, kCapsuleDistanceBound) << "pair " << i << " sample " << t;
+        const double er = std::fabs(dq.distance[ii] * kQ27 - ref.distance);
+        w.reference_distance = std::fmax(w.reference_distance, er);
+        ASSERT_LE(er, kReferenceDistanceBound) << "pair " << i << " sample " << t;
+      }
       if (segment_distance >= kReferenceCrossing) {
         double ew = 0, ejr = 0;
-        for (int k = 0; k < 3; ++k) {
+        for (int k = 0; k < 3 && dq.culled[ii] == 0u; ++k) {
           ew = std::fmax(ew, std::fabs(dq.witness_a[ii][k] * kQ27 - ref.p1[k]));
           ew = std::fmax(ew, std::fabs(dq.witness_b[ii][k] * kQ27 - ref.p2[k]));
         }
@@ -498,7 +515,7 @@ void compare(const hycol_model_f32& mf, const hycol_model_q& mq, int samples, st
         continue;
       }
       double ew = 0;
-      for (int k = 0; k < 3; ++k) {
+      for (int k = 0; k < 3 && !culled; ++k) {
         ew = std::fmax(ew, std::fabs(dq.witness_a[ii][k] * kQ27 - static_cast<double>(df.witness_a[ii][k])));
         ew = std::fmax(ew, std::fabs(dq.witness_b[ii][k] * kQ27 - static_cast<double>(df.witness_b[ii][k])));
       }
@@ -586,11 +603,12 @@ void report(const std::string& name, const Worst& w) {
       "saturated); %d samples with different active sets (all within %.0e of d0); %d ill-conditioned capsule pairs "
       "(segments < %.0e m apart or sin < %.0e) and %d samples where one is active, left out of the float comparison of witnesses, "
       "J and torque. fixed - double: capsule d %.3g m, witness %.3g m, J %.3g m/rad, torque %.3g N m (%.3g of its "
-      "bound)\n",
+      "bound); broad phase: %ld capsule pairs culled on the fixed path, %ld on the float path\n",
       name.c_str(), w.samples, w.capsule_distance, w.joint_space_distance, w.capsule_jacobian, w.joint_space_jacobian,
       w.witness, w.torque, w.torque_excess, w.compared_torques, w.active_samples, w.saturated_samples,
       w.active_mismatches, kThresholdBand, w.ill_conditioned_pairs, kCrossingSegments, kNearParallel, w.ill_conditioned_torques,
-      w.reference_distance, w.reference_witness, w.reference_jacobian, w.reference_torque, w.reference_torque_excess);
+      w.reference_distance, w.reference_witness, w.reference_jacobian, w.reference_torque, w.reference_torque_excess,
+      w.culled_q, w.culled_f);
 }
 
 class FwFixedHandModel : public ::testing::Test {
@@ -640,6 +658,11 @@ TEST_F(FwFixedHandModel, CapsuleJacobianMatchesFiniteDifferencesOfTheFixedDistan
   // differences of the fixed distances, h = 1e-3 rad, where the distance is
   // smooth at that scale (one-sided differences within 1e-3 of each other:
   // no clamping of a segment parameter, no contact-scale curvature between).
+  // The threshold d0 at 16 m puts every pair within the broad phase's reach:
+  // every distance exact, none a bounding spheres' bound.
+  hycol_model_q exact = pair_.q;
+  exact.capsule_gains.d0 = INT32_MAX;
+  exact.capsule_gains.d0_frac = HYCOL_Q_DISTANCE_FRAC;
   static hycol_data_q d;
   hycol_data_q_init(&d);
   std::mt19937_64 rng(8);
@@ -651,11 +674,11 @@ TEST_F(FwFixedHandModel, CapsuleJacobianMatchesFiniteDifferencesOfTheFixedDistan
   for (int t = 0; t < 2000; ++t) {
     std::int32_t q[6];
     for (auto& x : q) x = static_cast<std::int32_t>(std::lround(angle(rng) * (1 << 27)));
-    ASSERT_EQ(hycol_evaluate_q(&pair_.q, &d, q, nullptr), HYCOL_OK);
+    ASSERT_EQ(hycol_evaluate_q(&exact, &d, q, nullptr), HYCOL_OK);
     std::vector<std::array<std::int32_t, 6>> rows(static_cast<std::size_t>(pairs));
     const std::vector<std::int32_t> centre(d.distance, d.distance + pairs);
     for (int i = 0; i < pairs; ++i)
-      ASSERT_EQ(hycol_pair_jacobian_q(&pair_.q, &d, static_cast<std::uint32_t>(i), rows[static_cast<std::size_t>(i)].data()),
+      ASSERT_EQ(hycol_pair_jacobian_q(&exact, &d, static_cast<std::uint32_t>(i), rows[static_cast<std::size_t>(i)].data()),
                 HYCOL_OK);
     for (int j = 0; j < nq; ++j) {
       std::int32_t qp[6], qm[6];
@@ -663,9 +686,9 @@ TEST_F(FwFixedHandModel, CapsuleJacobianMatchesFiniteDifferencesOfTheFixedDistan
       std::memcpy(qm, q, sizeof q);
       qp[j] += h;
       qm[j] -= h;
-      ASSERT_EQ(hycol_evaluate_q(&pair_.q, &d, qp, nullptr), HYCOL_OK);
+      ASSERT_EQ(hycol_evaluate_q(&exact, &d, qp, nullptr), HYCOL_OK);
       const std::vector<std::int32_t> plus(d.distance, d.distance + pairs);
-      ASSERT_EQ(hycol_evaluate_q(&pair_.q, &d, qm, nullptr), HYCOL_OK);
+      ASSERT_EQ(hycol_evaluate_q(&exact, &d, qm, nullptr), HYCOL_OK);
       for (int i = 0; i < pairs; ++i) {
         const auto ii = static_cast<std::size_t>(i);
         const double forward = (plus[ii] - centre[ii]) / static_cast<double>(h);

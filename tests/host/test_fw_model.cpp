@@ -39,7 +39,9 @@ std::unique_ptr<Loaded> load(const std::string& config, const std::string& name)
 
 struct Worst {
   double capsule = 0, joint_space = 0, torque_relative = 0, jacobian = 0;
-  long active = 0, saturated = 0, excluded = 0;
+  double culled_excess = -1e30;  // max (d_fw - d_ref) over the culled pairs: <= 0 up to rounding
+  double culled_margin = 1e30;   // min (d_fw - d0) over the culled pairs: > 0
+  long active = 0, saturated = 0, excluded = 0, culled = 0, exact = 0;
 };
 
 // The torque tolerance: 1e-4 relative to the size of what tau_j sums,
@@ -91,7 +93,16 @@ Worst compare(Loaded& l, int count, std::uint64_t seed) {
     }
     const SafetyEvaluation ref = reference.evaluate(q, v);
     for (int i = 0; i < pairs; ++i) {
-      const double e = std::fabs(double(data->distance[i]) - ref.distance[static_cast<std::size_t>(i)]);
+      const double fw = data->distance[i], exact = ref.distance[static_cast<std::size_t>(i)];
+      if (i < m.capsule_pair_count && data->culled[i]) {
+        // The broad phase's bound stands in for the distance: below it, above d0.
+        ++w.culled;
+        w.culled_excess = std::max(w.culled_excess, fw - exact);
+        w.culled_margin = std::min(w.culled_margin, fw - double(m.capsule_gains.d0));
+        continue;
+      }
+      if (i < m.capsule_pair_count) ++w.exact;
+      const double e = std::fabs(fw - exact);
       double& worst = i < m.capsule_pair_count ? w.capsule : w.joint_space;
       worst = std::max(worst, e);
     }
@@ -136,9 +147,10 @@ Worst compare(Loaded& l, int count, std::uint64_t seed) {
 void report(const char* robot, const Worst& w, int count) {
   std::printf("%s, %d configurations: max |d_fw - d_ref| capsule %.3g m, joint-space %.3g rad; "
               "torque error %.3g of the tolerance; Jacobian %.3g; %.2f active pairs per configuration, %ld saturated; "
-              "%ld configurations on the non-smooth set left out of the torque comparison\n",
+              "%ld configurations on the non-smooth set left out of the torque comparison; "
+              "broad phase: %ld capsule pairs culled, %ld exact, bound - exact <= %.3g m, bound - d0 >= %.3g m\n",
               robot, count, w.capsule, w.joint_space, w.torque_relative, w.jacobian, double(w.active) / count,
-              w.saturated, w.excluded);
+              w.saturated, w.excluded, w.culled, w.exact, w.culled_excess, w.culled_margin);
   ::testing::Test::RecordProperty("capsule_distance_error", hycol::test::sci(w.capsule));
   ::testing::Test::RecordProperty("joint_space_distance_error", hycol::test::sci(w.joint_space));
   ::testing::Test::RecordProperty("torque_relative_error", hycol::test::sci(w.torque_relative));
@@ -161,6 +173,12 @@ void check_equivalence(const std::string& config, const std::string& name) {
   EXPECT_LE(w.jacobian, 1e-4);
   EXPECT_GT(w.active, 0) << "no pair was ever active: the torque path was not exercised";
   EXPECT_LT(w.excluded, kCount / 20) << "the comparison left out too much";
+  // The broad phase: a lower bound (to float rounding, 1e-5 as the distances),
+  // never at or below d0, and exercised both ways.
+  EXPECT_GT(w.culled, 0) << "the broad phase never culled a pair";
+  EXPECT_GT(w.exact, 0);
+  EXPECT_LE(w.culled_excess, 1e-5);
+  EXPECT_GT(w.culled_margin, 0.0);
 }
 
 TEST(FwModelFloat, HookquadMatchesTheHostReference) {

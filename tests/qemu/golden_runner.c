@@ -16,9 +16,13 @@
  * then counts instructions (SysTick under -icount shift=0, see the board):
  *   typical   the golden vectors as they are (mean and max);
  *   worst     a RAM copy of the model whose thresholds d0 exceed every
- *             distance, so every pair takes the Jacobian + torque path;
+ *             distance (capsule pairs: WORST_CASE_D0_M, beyond the reach of
+ *             any bounding sphere, since the golden distances of culled pairs
+ *             are only lower bounds), so every pair takes the exact distance
+ *             and the Jacobian + torque path;
  *   breakdown RAM copies with parts switched off (pair counts 0, or d0 below
- *             every distance), means over the vectors;
+ *             every distance: every capsule pair culled by the broad phase),
+ *             means over the vectors;
  * and paints the stack around one evaluation. Prints a SUMMARY line per path;
  * exits 1 (QEMU's status) on any mismatch or error. */
 #include <float.h>
@@ -47,6 +51,9 @@ extern const hycol_golden_set GOLDEN;
 #define TORQUE_REL_TOL 1e-4
 #define TORQUE_ABS_TOL 5e-5
 #define MAX_REPORTS 10u
+/* m: beyond every capsule distance of a robot (the fixed path's coordinates
+ * end at 16 m); every pair must then be active, which the runner checks. */
+#define WORST_CASE_D0_M 15.0
 
 static uint32_t failures, reports;
 
@@ -193,7 +200,7 @@ static void run_f32(void) {
   stats typical = {0u, 0u, 0u, 0u};
   double max_d = 0.0, max_t_abs = 0.0, max_t_rel = 0.0, max_t_excess = 0.0;
   uint32_t mismatch_d = 0u, mismatch_t = 0u, mismatch_a = 0u, active_total = 0u;
-  float min_cap = FLT_MAX, max_cap = -FLT_MAX, min_js = FLT_MAX, max_js = -FLT_MAX;
+  float min_js = FLT_MAX, max_js = -FLT_MAX;
   for (uint32_t i = 0; i < g->count; ++i) {
     int32_t rc;
     stat_add(&typical, time_f32(m, i, &rc));
@@ -210,10 +217,7 @@ static void run_f32(void) {
         FAIL("f32: vector %u pair %u: distance %.9g, host %.9g (|diff| %.3g > %.0e)", (unsigned)i, (unsigned)p,
              (double)got, (double)want, err, DISTANCE_TOL);
       }
-      if (p < m->capsule_pair_count) {
-        min_cap = fminf(min_cap, want);
-        max_cap = fmaxf(max_cap, want);
-      } else {
+      if (p >= m->capsule_pair_count) {
         min_js = fminf(min_js, want);
         max_js = fmaxf(max_js, want);
       }
@@ -251,7 +255,7 @@ static void run_f32(void) {
 
   /* ---- worst case: every pair active */
   variant_f32 = *m;
-  variant_f32.capsule_gains.d0 = max_cap + 0.01f;
+  variant_f32.capsule_gains.d0 = (float)WORST_CASE_D0_M;
   variant_f32.joint_space_gains.d0 = max_js + 0.01f;
   const stats worst = time_variant_f32("worst case", 1, 0);
 
@@ -278,7 +282,7 @@ static void run_f32(void) {
     if (s > stack_typical) stack_typical = s;
   }
   variant_f32 = *m;
-  variant_f32.capsule_gains.d0 = max_cap + 0.01f;
+  variant_f32.capsule_gains.d0 = (float)WORST_CASE_D0_M;
   variant_f32.joint_space_gains.d0 = max_js + 0.01f;
   for (uint32_t i = 0; i < g->count; ++i) {
     const uint32_t s = stack_f32(&variant_f32, i);
@@ -291,11 +295,14 @@ static void run_f32(void) {
          (unsigned)(BOARD_INSTRUCTIONS_PER_TICK / REPS), (unsigned long)stat_mean(&typical),
          (unsigned long)typical.max, (unsigned long)typical.min, (double)active_total / (double)g->count,
          (unsigned)P, (unsigned long)stat_mean(&worst), (unsigned long)worst.max, (unsigned long)(c1 - c0));
-  printf("   breakdown (means): FK %lu, capsule placement %lu, %u capsule distances %lu, %u joint-space "
-         "distances %lu, Jacobians + torque of all pairs %lu\n",
+  printf("   breakdown (means): FK %lu, capsule placement + bounding spheres %lu, broad phase of %u capsule pairs "
+         "(all culled) %lu, %u joint-space distances %lu; at the model's d0 the exact distances of the pairs within "
+         "reach + Jacobians and torque of the active ones %ld; every pair active: exact distances + Jacobians + "
+         "torque of all pairs %lu\n",
          (unsigned long)stat_mean(&fk), (unsigned long)(stat_mean(&place) - stat_mean(&fk)),
          (unsigned)m->capsule_pair_count, (unsigned long)(stat_mean(&capsule) - stat_mean(&place)),
          (unsigned)m->joint_space_pair_count, (unsigned long)(stat_mean(&all_distances) - stat_mean(&capsule)),
+         (long)stat_mean(&typical) - (long)stat_mean(&all_distances),
          (unsigned long)(stat_mean(&worst) - stat_mean(&all_distances)));
   check_stack(stack_typical, stack_worst);
   printf("   stack of one evaluation: %lu B typical, %lu B worst case (of %lu); sizeof(hycol_data_f32) %lu B\n",
@@ -390,7 +397,7 @@ static void run_q(void) {
 
   stats typical = {0u, 0u, 0u, 0u};
   uint32_t mismatch_d = 0u, mismatch_t = 0u, mismatch_a = 0u, active_total = 0u;
-  int64_t min_cap = INT64_MAX, max_cap = INT64_MIN, min_js = INT64_MAX, max_js = INT64_MIN;
+  int64_t min_js = INT64_MAX, max_js = INT64_MIN;
   for (uint32_t i = 0; i < g->count; ++i) {
     int32_t rc;
     stat_add(&typical, time_q(m, i, &rc));
@@ -404,10 +411,7 @@ static void run_q(void) {
         ++mismatch_d;
         FAIL("q: vector %u pair %u: distance %ld, host %ld", (unsigned)i, (unsigned)p, (long)got, (long)want);
       }
-      if (p < m->capsule_pair_count) {
-        if (want < min_cap) min_cap = want;
-        if (want > max_cap) max_cap = want;
-      } else {
+      if (p >= m->capsule_pair_count) {
         if (want < min_js) min_js = want;
         if (want > max_js) max_js = want;
       }
@@ -431,12 +435,11 @@ static void run_q(void) {
   printf("   vs host fixed point (bit-exact): mismatches: %u distance, %u torque, %u active set; "
          "%u active pairs in all\n",
          (unsigned)mismatch_d, (unsigned)mismatch_t, (unsigned)mismatch_a, (unsigned)active_total);
-  if (m->capsule_pair_count == 0u) min_cap = max_cap = 0;
   if (m->joint_space_pair_count == 0u) min_js = max_js = 0;
 
   const int64_t margin = (int64_t)1 << (HYCOL_Q_DISTANCE_FRAC - 7); /* 1/128 m or rad */
   variant_q = *m;
-  set_d0_q27(&variant_q.capsule_gains, max_cap + margin);
+  set_d0_q27(&variant_q.capsule_gains, (int64_t)(WORST_CASE_D0_M * (double)(1 << HYCOL_Q_DISTANCE_FRAC)));
   set_d0_q27(&variant_q.joint_space_gains, max_js + margin);
   const stats worst = time_variant_q("worst case", 1, 0);
 
@@ -448,7 +451,7 @@ static void run_q(void) {
   variant_q.capsule_count = m->capsule_count;
   const stats place = time_variant_q("FK + capsules", 0, 1);
   variant_q.capsule_pair_count = m->capsule_pair_count;
-  set_d0_q27(&variant_q.capsule_gains, min_cap - margin);
+  set_d0_q27(&variant_q.capsule_gains, INT32_MIN); /* below every bound: all culled */
   set_d0_q27(&variant_q.joint_space_gains, min_js - margin);
   const stats capsule = time_variant_q("capsule distances", 0, 1);
   variant_q.joint_space_pair_count = m->joint_space_pair_count;
@@ -460,7 +463,7 @@ static void run_q(void) {
     if (s > stack_typical) stack_typical = s;
   }
   variant_q = *m;
-  set_d0_q27(&variant_q.capsule_gains, max_cap + margin);
+  set_d0_q27(&variant_q.capsule_gains, (int64_t)(WORST_CASE_D0_M * (double)(1 << HYCOL_Q_DISTANCE_FRAC)));
   set_d0_q27(&variant_q.joint_space_gains, max_js + margin);
   for (uint32_t i = 0; i < g->count; ++i) {
     const uint32_t s = stack_q(&variant_q, i);
@@ -474,11 +477,14 @@ static void run_q(void) {
          (unsigned)(BOARD_INSTRUCTIONS_PER_TICK / REPS), (unsigned long)stat_mean(&typical),
          (unsigned long)typical.max, (unsigned long)typical.min, (double)active_total / (double)g->count,
          (unsigned)P, (unsigned long)stat_mean(&worst), (unsigned long)worst.max, (unsigned long)(c1 - c0));
-  printf("   breakdown (means): FK %lu, capsule placement %lu, %u capsule distances %lu, %u joint-space "
-         "distances %lu, Jacobians + torque of all pairs %lu\n",
+  printf("   breakdown (means): FK %lu, capsule placement + bounding spheres %lu, broad phase of %u capsule pairs "
+         "(all culled) %lu, %u joint-space distances %lu; at the model's d0 the exact distances of the pairs within "
+         "reach + Jacobians and torque of the active ones %ld; every pair active: exact distances + Jacobians + "
+         "torque of all pairs %lu\n",
          (unsigned long)stat_mean(&fk), (unsigned long)(stat_mean(&place) - stat_mean(&fk)),
          (unsigned)m->capsule_pair_count, (unsigned long)(stat_mean(&capsule) - stat_mean(&place)),
          (unsigned)m->joint_space_pair_count, (unsigned long)(stat_mean(&all_distances) - stat_mean(&capsule)),
+         (long)stat_mean(&typical) - (long)stat_mean(&all_distances),
          (unsigned long)(stat_mean(&worst) - stat_mean(&all_distances)));
   printf("   stack of one evaluation: %lu B typical, %lu B worst case (of %lu); sizeof(hycol_data_q) %lu B\n",
          (unsigned long)stack_typical, (unsigned long)stack_worst, (unsigned long)board_stack_size(),

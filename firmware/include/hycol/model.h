@@ -10,7 +10,12 @@
  *
  * One evaluation, for joint positions q and velocities v (actuated order):
  *   1. FK of every frame (one per moving body the pairs need).
- *   2. Every capsule pair: distance d (m), witness points p_a, p_b (world).
+ *   2. Every capsule pair: first the broad phase, the bounding spheres
+ *      (centre (a + b) / 2, radius |b - a| / 2 + r): when their distance
+ *      already exceeds d0 the pair cannot be active and that distance, a
+ *      lower bound of the capsules', is its d (data->culled[pair] = 1);
+ *      otherwise the exact distance d (m) and witness points p_a, p_b (world).
+ *      Below d0 every d is exact.
  *   3. Every joint-space pair: d = d̂(s ⊙ q_R) - d_off (rad), d̂ the pair's
  *      network, s its mirror signs, q_R its input joints; its gradient when
  *      the pair is active (the float path computes inactive pairs' rows on
@@ -169,6 +174,10 @@ typedef struct {
   float witness_a[HYCOL_MAX_CAPSULE_PAIRS][3]; /* capsule pairs: witness point on capsule a, world */
   float witness_b[HYCOL_MAX_CAPSULE_PAIRS][3];
   float normal[HYCOL_MAX_CAPSULE_PAIRS][3]; /* unit, from a's segment to b's */
+  uint8_t culled[HYCOL_MAX_CAPSULE_PAIRS];  /* 1: the broad phase put the pair beyond d0; its distance is the
+                                               bounding spheres' (a lower bound, > d0) and its witness points
+                                               and normal were not computed (hycol_pair_jacobian_f32 computes
+                                               them on demand) */
   float gradient[HYCOL_MAX_JOINT_SPACE_PAIRS][HYCOL_MLP_MAX_JOINTS]; /* ∂d/∂q_R of the active joint-space pairs
                                                    (signs applied; 0 for inactive ones, whose row
                                                    hycol_pair_jacobian_f32 computes on demand) */
@@ -191,6 +200,8 @@ typedef struct {
   float capsule_a[HYCOL_MAX_CAPSULES][3];
   float capsule_axis[HYCOL_MAX_CAPSULES][3];  /* b - a in the world */
   float capsule_length2[HYCOL_MAX_CAPSULES];  /* |b - a|² */
+  float capsule_center[HYCOL_MAX_CAPSULES][3]; /* (a + b) / 2 in the world */
+  float capsule_reach[HYCOL_MAX_CAPSULES];     /* |b - a| / 2 + radius: the bounding sphere's radius */
 } hycol_data_f32;
 
 /* Checks the tables' structure (counts within capacity, indices in range,
@@ -308,6 +319,7 @@ typedef struct {
   int32_t witness_a[HYCOL_MAX_CAPSULE_PAIRS][3];      /* Q27 m */
   int32_t witness_b[HYCOL_MAX_CAPSULE_PAIRS][3];
   int32_t normal[HYCOL_MAX_CAPSULE_PAIRS][3];         /* Q30 */
+  uint8_t culled[HYCOL_MAX_CAPSULE_PAIRS];            /* as hycol_data_f32.culled */
   int32_t gradient[HYCOL_MAX_JOINT_SPACE_PAIRS][HYCOL_MLP_MAX_JOINTS]; /* Q27 rad/rad */
   int32_t tau[HYCOL_MAX_JOINTS];                      /* Q20 N·m */
   int32_t clearance[HYCOL_MAX_JOINTS];                /* Q30 in [0, 1]: as hycol_data_f32.clearance */
@@ -322,6 +334,8 @@ typedef struct {
   int32_t frame_axis[HYCOL_MAX_FRAMES][3];            /* Q30 */
   int32_t capsule_a[HYCOL_MAX_CAPSULES][3];           /* Q27 m */
   int32_t capsule_b[HYCOL_MAX_CAPSULES][3];
+  int32_t capsule_center[HYCOL_MAX_CAPSULES][3];      /* Q27 m, (a + b) / 2 truncated */
+  int32_t capsule_reach[HYCOL_MAX_CAPSULES];          /* Q27 m, rounded up; -1: no bounding sphere */
 } hycol_data_q;
 
 int32_t hycol_model_q_check(const hycol_model_q* model); /* as hycol_model_f32_check, against info->crc32_q */
