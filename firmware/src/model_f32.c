@@ -363,7 +363,7 @@ static float capsule_pair(const hycol_model_f32* m, const hycol_data_f32* d, uin
   return dist - (ra + rb);
 }
 
-static void capsule_pairs(const hycol_model_f32* m, hycol_data_f32* d) {
+static void evaluate_capsule_pairs(const hycol_model_f32* m, hycol_data_f32* d) {
   const float d0 = m->capsule_gains.d0;
   for (uint32_t i = 0; i < m->capsule_pair_count; ++i) {
     const float bound = sphere_bound(m, d, i);
@@ -505,7 +505,7 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
   for (uint32_t j = 0; j < m->joint_count; ++j) d->q[j] = q[j];
   forward_kinematics(m, d, q);
   place_capsules(m, d);
-  capsule_pairs(m, d);
+  evaluate_capsule_pairs(m, d);
   for (uint32_t i = 0; i < m->joint_space_pair_count; ++i) {
     const int32_t rc = joint_space_pair(m, d, i, q);
     if (rc != HYCOL_OK) return fail(d, rc);

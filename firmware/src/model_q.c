@@ -651,7 +651,7 @@ static int32_t capsule_pair(const hycol_model_q* m, const hycol_data_q* d, uint3
   return hycol_sat_s32((int64_t)dist - ra - rb);
 }
 
-static void capsule_pairs(const hycol_model_q* m, hycol_data_q* d, int32_t d0) {
+static void evaluate_capsule_pairs(const hycol_model_q* m, hycol_data_q* d, int32_t d0) {
   for (uint32_t i = 0; i < m->capsule_pair_count; ++i) {
     int32_t bound = 0;
     d->culled[i] = sphere_bound(m, d, i, &bound) && bound > d0 ? 1u : 0u;
@@ -800,7 +800,7 @@ int32_t hycol_evaluate_q(const hycol_model_q* m, hycol_data_q* d, const int32_t*
       hycol_rescale_sat_s32(m->joint_space_gains.d0, m->joint_space_gains.d0_frac, HYCOL_Q_DISTANCE_FRAC);
   forward_kinematics(m, d, q);
   place_capsules(m, d);
-  capsule_pairs(m, d, d0_capsule);
+  evaluate_capsule_pairs(m, d, d0_capsule);
   for (uint32_t i = 0; i < m->joint_space_pair_count; ++i) {
     const int32_t rc = joint_space_pair(m, d, i, q);
     if (rc != HYCOL_OK) return fail(d, rc);

@@ -18,17 +18,10 @@
 #include <limits>
 #include <variant>
 
-#include "hycol/det_math.hpp"
 #include "hycol/error.hpp"
 
 namespace hycol {
 namespace {
-
-constexpr int kRimSamples = 64;  // per cylinder rim, as body_points
-
-double piece_excess(const BodyPiece& piece, const Capsule<double>& c) {
-  return containment_excess(c, piece.balls);
-}
 
 BodyPiece make_piece(std::vector<BodyPoint> balls) {
   BodyPiece p;
@@ -164,20 +157,12 @@ std::vector<BodyPiece> body_pieces(const Model& model, const Body& body, double 
     } else if (const auto* sphere = std::get_if<Sphere>(&element.shape)) {
       out.push_back(make_piece({{placement.translation(), sphere->radius}}));
     } else if (const auto* cylinder = std::get_if<Cylinder>(&element.shape)) {
-      // Slices along the axis; each slice's two rims sampled as body_points
-      // does (balls of the sagitta close the arcs between samples).
-      const double gap = cylinder->radius * (1.0 - det::cos(M_PI / kRimSamples));
+      // Slices along the axis, each the hull of its two rims.
       const int slices = cells(cylinder->length, max_edge);
       for (int s = 0; s < slices; ++s) {
         std::vector<BodyPoint> rims;
-        for (int end = 0; end < 2; ++end) {
-          const double z = cylinder->length * ((s + end) / static_cast<double>(slices) - 0.5);
-          for (int k = 0; k < kRimSamples; ++k) {
-            const double t = 2.0 * M_PI * k / kRimSamples;
-            rims.push_back({placement * Eigen::Vector3d(cylinder->radius * det::cos(t), cylinder->radius * det::sin(t), z),
-                            gap});
-          }
-        }
+        for (int end = 0; end < 2; ++end)
+          add_cylinder_rim(*cylinder, placement, cylinder->length * ((s + end) / static_cast<double>(slices) - 0.5), rims);
         out.push_back(make_piece(std::move(rims)));
       }
     }
@@ -189,7 +174,7 @@ double cover_excess(const std::vector<Capsule<double>>& cover, const std::vector
   double worst = -std::numeric_limits<double>::infinity();
   for (const BodyPiece& p : pieces) {
     double best = std::numeric_limits<double>::infinity();
-    for (const Capsule<double>& c : cover) best = std::min(best, piece_excess(p, c));
+    for (const Capsule<double>& c : cover) best = std::min(best, containment_excess(c, p.balls));
     worst = std::max(worst, best);
   }
   return worst;
@@ -213,7 +198,7 @@ CapsuleCover fit_capsule_cover(const std::vector<BodyPiece>& pieces, std::size_t
       for (std::size_t i = 0; i < pieces.size(); ++i) {
         double least = std::numeric_limits<double>::infinity();
         for (std::size_t c = 0; c < cover.capsules.size(); ++c) {
-          const double e = piece_excess(pieces[i], cover.capsules[c]);
+          const double e = containment_excess(cover.capsules[c], pieces[i].balls);
           if (e < least) {
             least = e;
             next[i] = c;

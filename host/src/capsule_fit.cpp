@@ -381,20 +381,24 @@ std::vector<BodyPoint> body_points(const Model& model, const Body& body) {
     } else if (const auto* sphere = std::get_if<Sphere>(&element.shape)) {
       out.push_back({placement.translation(), sphere->radius});
     } else if (const auto* cylinder = std::get_if<Cylinder>(&element.shape)) {
-      // Two consecutive samples s1, s2 of a rim: the arc between them lies
-      // within the sagitta R (1 - cos(pi/K)) of the chord [s1, s2], so balls of
-      // that radius on the samples have a convex hull containing the arc; the
-      // capsule, convex, then contains both rims and hence the cylinder.
-      const double gap = cylinder->radius * (1.0 - det::cos(M_PI / kRimSamples));
-      for (double z : {-0.5 * cylinder->length, 0.5 * cylinder->length})
-        for (int k = 0; k < kRimSamples; ++k) {
-          const double t = 2.0 * M_PI * k / kRimSamples;
-          const Eigen::Vector3d p(cylinder->radius * det::cos(t), cylinder->radius * det::sin(t), z);
-          out.push_back({placement * p, gap});
-        }
+      // The capsule, convex, contains both rims and hence the cylinder.
+      for (double z : {-0.5 * cylinder->length, 0.5 * cylinder->length}) add_cylinder_rim(*cylinder, placement, z, out);
     }
   }
   return out;
+}
+
+void add_cylinder_rim(const Cylinder& cylinder, const Eigen::Isometry3d& placement, double z,
+                      std::vector<BodyPoint>& out) {
+  // Two consecutive samples s1, s2 of a rim: the arc between them lies within
+  // the sagitta R (1 - cos(pi/K)) of the chord [s1, s2], so balls of that
+  // radius on the samples have a convex hull containing the arc.
+  const double gap = cylinder.radius * (1.0 - det::cos(M_PI / kRimSamples));
+  for (int k = 0; k < kRimSamples; ++k) {
+    const double t = 2.0 * M_PI * k / kRimSamples;
+    const Eigen::Vector3d p(cylinder.radius * det::cos(t), cylinder.radius * det::sin(t), z);
+    out.push_back({placement * p, gap});
+  }
 }
 
 double containment_excess(const Capsule<double>& capsule, const std::vector<BodyPoint>& points) {

@@ -264,8 +264,11 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
   std::mutex failure_mutex;
   std::string failure;
 
-  std::vector<std::size_t> alternatives(bodies.size());
-  for (std::size_t b = 0; b < bodies.size(); ++b) alternatives[b] = 1 + capsules.fits[b].covers.size();
+  // Per body, per alternative (fit_alternative's order): its capsules in the link frame.
+  std::vector<std::vector<std::vector<Capsule<double>>>> local(bodies.size());
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+    for (std::size_t k = 0; k <= capsules.fits[b].covers.size(); ++k)
+      local[b].push_back(fit_alternative(capsules.fits[b], k));
 
   const unsigned threads = thread_count(options.threads, chunks);
   // One CollisionData per thread, reused by the distance phase.
@@ -295,10 +298,10 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
           for (std::size_t b = 0; b < bodies.size(); ++b) {
             boxes[b] = body_box(cdata, bodies[b]);
             const Eigen::Isometry3d& frame = data.link_placement[static_cast<std::size_t>(bodies[b].link)];
-            placed[b].resize(alternatives[b]);
-            for (std::size_t k = 0; k < alternatives[b]; ++k) {
+            placed[b].resize(local[b].size());
+            for (std::size_t k = 0; k < local[b].size(); ++k) {
               placed[b][k].clear();
-              for (const Capsule<double>& c : fit_alternative(capsules.fits[b], k)) placed[b][k].push_back(place(c, frame));
+              for (const Capsule<double>& c : local[b][k]) placed[b][k].push_back(place(c, frame));
             }
           }
           for (std::size_t t = 0; t < tasks.size(); ++t) {
@@ -380,8 +383,10 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
                               bodies[static_cast<std::size_t>(p.body_b)].link);
     p.samples = options.samples;
     Accumulator total;
-    const std::size_t nb = alternatives[static_cast<std::size_t>(p.body_b)];
-    const std::size_t combos = alternatives[static_cast<std::size_t>(p.body_a)] * nb;
+    const auto& local_a = local[static_cast<std::size_t>(p.body_a)];
+    const auto& local_b = local[static_cast<std::size_t>(p.body_b)];
+    const std::size_t nb = local_b.size();
+    const std::size_t combos = local_a.size() * nb;
     total.capsule_collisions.assign(combos, 0);
     total.false_positives.assign(combos, 0);
     total.false_negatives.assign(combos, 0);
@@ -409,8 +414,8 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
       CoverAlternative alt;
       alt.cover_a = c / nb;
       alt.cover_b = c % nb;
-      alt.capsules_a = fit_alternative(capsules.fits[static_cast<std::size_t>(p.body_a)], alt.cover_a).size();
-      alt.capsules_b = fit_alternative(capsules.fits[static_cast<std::size_t>(p.body_b)], alt.cover_b).size();
+      alt.capsules_a = local_a[alt.cover_a].size();
+      alt.capsules_b = local_b[alt.cover_b].size();
       alt.false_positives = total.false_positives[c];
       alt.false_negatives = total.false_negatives[c];
       alt.false_positive_rate = free ? static_cast<double>(alt.false_positives) / static_cast<double>(free) : 0;
@@ -465,7 +470,7 @@ TriageResult triage(const Robot& robot, const RobotCapsules& capsules, const Tri
   result.covers = choose_covers(capsules, options, reports);
   for (std::size_t t = 0; t < reports.size(); ++t) {
     PairReport& p = reports[t];
-    const std::size_t nb = alternatives[static_cast<std::size_t>(p.body_b)];
+    const std::size_t nb = local[static_cast<std::size_t>(p.body_b)].size();
     choose_alternative(p,
                        result.covers[static_cast<std::size_t>(p.body_a)].cover * nb +
                            result.covers[static_cast<std::size_t>(p.body_b)].cover,

@@ -23,6 +23,11 @@ struct BodyPoint {
 
 std::vector<BodyPoint> body_points(const Model& model, const Body& body);
 
+// The balls of a cylinder's rim at height z along its axis, placed in the body
+// frame (body_points samples both rims; a cover's pieces, the rims of each slice).
+void add_cylinder_rim(const Cylinder& cylinder, const Eigen::Isometry3d& placement, double z,
+                      std::vector<BodyPoint>& out);
+
 // max over the balls of (distance of the centre to the segment + ball radius - capsule radius);
 // <= 0 means the capsule contains the geometry.
 double containment_excess(const Capsule<double>& capsule, const std::vector<BodyPoint>& points);
