@@ -42,8 +42,6 @@ static const section_layout kLayout[6] = {
 #define EXT_FILTER_EFEC_SHIFT 29u
 #define EXT_FILTER_EFT_SHIFT 30u
 
-static const uint8_t kFdLengths[16] = {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 12u, 16u, 20u, 24u, 32u, 48u, 64u};
-
 int32_t stm32g474_fdcan_ram_offset(stm32g474_fdcan_ram_section section, uint32_t index) {
   const uint32_t s = (uint32_t)section;
   if (s >= sizeof kLayout / sizeof kLayout[0]) return STM32G474_FDCAN_RAM_ERR_ARGUMENT;
@@ -89,16 +87,14 @@ int32_t stm32g474_fdcan_rxgfc_encode(uint32_t std_filters, uint32_t ext_filters,
 }
 
 int32_t stm32g474_fdcan_dlc_from_len(uint32_t len) {
-  for (uint32_t dlc = 0u; dlc < 16u; ++dlc) {
-    if (kFdLengths[dlc] == len) return (int32_t)dlc;
-  }
-  return STM32G474_FDCAN_RAM_ERR_LENGTH;
+  const int32_t dlc = hycol_can_fd_dlc_of_len(len);
+  return dlc < 0 ? STM32G474_FDCAN_RAM_ERR_LENGTH : dlc;
 }
 
 uint8_t stm32g474_fdcan_len_from_dlc(uint32_t dlc, bool fd) {
   if (dlc > 15u) return 0u;
   if (!fd && dlc > 8u) return 8u;
-  return kFdLengths[dlc];
+  return hycol_can_fd_len_of_dlc(dlc);
 }
 
 int32_t stm32g474_fdcan_frame_check(const hycol_can_frame* frame) {

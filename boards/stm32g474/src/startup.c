@@ -63,10 +63,8 @@ typedef union {
   void* stack;
 } vector_entry;
 
-#define TIM6_DAC_IRQ 54
-
 /* Every interrupt but the tick's is unexpected. */
-#define IRQ(n) [16 + (n)] = {.handler = (n) == TIM6_DAC_IRQ ? TIM6_DAC_IRQHandler : Fault_Handler}
+#define IRQ(n) [16 + (n)] = {.handler = (n) == TIM6_DAC_IRQN ? TIM6_DAC_IRQHandler : Fault_Handler}
 #define IRQ10(b) \
   IRQ(b + 0), IRQ(b + 1), IRQ(b + 2), IRQ(b + 3), IRQ(b + 4), IRQ(b + 5), IRQ(b + 6), IRQ(b + 7), IRQ(b + 8), IRQ(b + 9)
 

@@ -1,7 +1,5 @@
 #include "hycol/can/slcan.h"
 
-static const uint8_t kFdLength[16] = {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 12u, 16u, 20u, 24u, 32u, 48u, 64u};
-
 static char hex_digit(uint32_t value) { return "0123456789ABCDEF"[value & 0xFu]; }
 
 static int32_t hex_value(char c) {
@@ -11,20 +9,13 @@ static int32_t hex_value(char c) {
   return -1;
 }
 
-/* The DLC code of a length, or -1. */
-static int32_t dlc_of(uint32_t len) {
-  for (uint32_t code = 0; code < 16u; ++code)
-    if (kFdLength[code] == len) return (int32_t)code;
-  return -1;
-}
-
 int32_t hycol_slcan_encode(const hycol_can_frame* frame, char* out, uint32_t cap) {
   if (frame == 0 || out == 0) return HYCOL_CAN_ERR_ARGUMENT;
   const bool extended = (frame->flags & HYCOL_CAN_EXTENDED) != 0u;
   const bool fd = (frame->flags & HYCOL_CAN_FD) != 0u;
   const bool brs = (frame->flags & HYCOL_CAN_BRS) != 0u;
   if (frame->id > (extended ? 0x1FFFFFFFu : 0x7FFu) || (brs && !fd)) return HYCOL_CAN_ERR_ARGUMENT;
-  const int32_t dlc = dlc_of(frame->len);
+  const int32_t dlc = hycol_can_fd_dlc_of_len(frame->len);
   if (dlc < 0 || (!fd && dlc > 8)) return HYCOL_CAN_ERR_LENGTH;
   const uint32_t id_digits = extended ? 8u : 3u;
   const uint32_t length = 1u + id_digits + 1u + 2u * frame->len + 1u;
@@ -67,7 +58,7 @@ int32_t hycol_slcan_decode(const char* line, uint32_t len, hycol_can_frame* fram
   if (id > (extended ? 0x1FFFFFFFu : 0x7FFu)) return HYCOL_CAN_ERR_MALFORMED;
   const int32_t dlc = hex_value(line[1u + id_digits]);
   if (dlc < 0 || (!fd && dlc > 8)) return HYCOL_CAN_ERR_MALFORMED;
-  const uint32_t data_len = kFdLength[dlc];
+  const uint32_t data_len = hycol_can_fd_len_of_dlc((uint32_t)dlc);
   const uint32_t data_at = 2u + id_digits;
   if (len != data_at + (remote ? 0u : 2u * data_len)) return HYCOL_CAN_ERR_MALFORMED;
   hycol_can_frame decoded = {0};

@@ -53,6 +53,21 @@ static inline bool hycol_can_fd_len_ok(uint32_t len) {
          len == 48u || len == 64u;
 }
 
+/* The payload length of a CAN-FD DLC code, 0 beyond 15 (a classic frame's
+ * codes 9..15 mean 8: its callers clamp). */
+static inline uint8_t hycol_can_fd_len_of_dlc(uint32_t dlc) {
+  static const uint8_t kLengths[16] = {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 12u, 16u, 20u, 24u, 32u, 48u, 64u};
+  return dlc < 16u ? kLengths[dlc] : 0u;
+}
+
+/* The DLC code of a payload length, or -1 when no code expresses it. */
+static inline int32_t hycol_can_fd_dlc_of_len(uint32_t len) {
+  for (uint32_t code = 0; code < 16u; ++code) {
+    if (hycol_can_fd_len_of_dlc(code) == len) return (int32_t)code;
+  }
+  return -1;
+}
+
 /* Smallest valid FD length >= len; 0 when len > 64 (no frame can hold it). */
 static inline uint8_t hycol_can_fd_round_len(uint32_t len) {
   static const uint8_t kSteps[7] = {12u, 16u, 20u, 24u, 32u, 48u, 64u};
