@@ -191,14 +191,19 @@ void cl_format_r(cl_line* l, const hycol_gateway* gw, uint64_t t_us) {
   cl_end(l);
 }
 
-void cl_format_a(cl_line* l, const hycol_gateway* gw, const uint32_t* written, uint32_t motor_buses,
-                 uint64_t instructions) {
-  cl_begin(l, 'A');
+/* The fields the A and F lines start with: letter, tick, state, latched faults. */
+static void cl_begin_tick(cl_line* l, char letter, const hycol_gateway* gw) {
+  cl_begin(l, letter);
   cl_u64(l, gw->ticks);
   cl_char(l, ',');
   cl_u64(l, (uint64_t)gw->state);
   cl_char(l, ',');
   cl_hex(l, gw->latched);
+}
+
+void cl_format_a(cl_line* l, const hycol_gateway* gw, const uint32_t* written, uint32_t motor_buses,
+                 uint64_t instructions) {
+  cl_begin_tick(l, 'A', gw);
   for (uint32_t k = 0; k < motor_buses && k < CL_MAX_MOTOR_BUSES; ++k) {
     cl_char(l, ',');
     cl_u64(l, written[k]);
@@ -209,12 +214,7 @@ void cl_format_a(cl_line* l, const hycol_gateway* gw, const uint32_t* written, u
 }
 
 void cl_format_f(cl_line* l, const hycol_gateway* gw, uint32_t board_errors) {
-  cl_begin(l, 'F');
-  cl_u64(l, gw->ticks);
-  cl_char(l, ',');
-  cl_u64(l, (uint64_t)gw->state);
-  cl_char(l, ',');
-  cl_hex(l, gw->latched);
+  cl_begin_tick(l, 'F', gw);
   const uint32_t counters[4] = {gw->frames_sent, gw->frames_received, gw->frames_dropped, gw->deadline_misses};
   for (uint32_t k = 0; k < 4u; ++k) {
     cl_char(l, ',');
