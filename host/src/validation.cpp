@@ -115,6 +115,7 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
           forward_kinematics(model, data, q);
           cdata.update(data);
           bool any_hit = false, any_flag = false;
+          std::size_t flags = 0, last_flagged = 0;
           for (std::size_t p = 0; p < names.size(); ++p) {
             const Body& A = bodies[static_cast<std::size_t>(pair_bodies[p].a)];
             const Body& B = bodies[static_cast<std::size_t>(pair_bodies[p].b)];
@@ -123,6 +124,10 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
             PairValidation& pv = c.pairs[p];
             any_hit = any_hit || hit;
             any_flag = any_flag || flagged;
+            if (flagged) {
+              ++flags;
+              last_flagged = p;
+            }
             if (hit) {
               ++pv.collisions;
               if (!flagged) {
@@ -141,6 +146,8 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
           } else {
             ++c.free;
             c.flagged_free += any_flag;
+            for (std::size_t p = 0; p < names.size(); ++p) c.pairs[p].flagged_robot_free += distance[p] <= 0.0;
+            if (flags == 1) ++c.pairs[last_flagged].sole_flagged_robot_free;
           }
         }
         done += last - first;
@@ -180,6 +187,8 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
       r.missed += c.pairs[p].missed;
       r.free += c.pairs[p].free;
       r.flagged_free += c.pairs[p].flagged_free;
+      r.flagged_robot_free += c.pairs[p].flagged_robot_free;
+      r.sole_flagged_robot_free += c.pairs[p].sole_flagged_robot_free;
     }
     for (const MissedExample& e : c.examples)
       if (result.missed_examples.size() < options.max_examples) result.missed_examples.push_back(e);
@@ -188,7 +197,11 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
     return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
   };
   result.lost_range_pct = pct(result.flagged_free, result.free);
-  for (PairValidation& p : result.pairs) p.lost_range_pct = pct(p.flagged_free, p.free);
+  for (PairValidation& p : result.pairs) {
+    p.lost_range_pct = pct(p.flagged_free, p.free);
+    p.robot_lost_range_pct = pct(p.flagged_robot_free, result.free);
+    p.sole_robot_lost_range_pct = pct(p.sole_flagged_robot_free, result.free);
+  }
   return result;
 }
 

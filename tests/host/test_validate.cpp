@@ -76,7 +76,7 @@ TEST(Validate, CountsAddUpAndDoNotDependOnThreads) {
   o.threads = 2;
   const ValidationResult b = validate_model(hookquad().robot, hookquad().d, o);
   EXPECT_EQ(a.colliding + a.free, o.samples);
-  std::uint64_t missed = 0;
+  std::uint64_t missed = 0, sole = 0, most_flags = 0;
   for (std::size_t p = 0; p < a.pairs.size(); ++p) {
     const PairValidation& x = a.pairs[p];
     EXPECT_EQ(x.collisions + x.free, o.samples) << x.name;
@@ -86,9 +86,22 @@ TEST(Validate, CountsAddUpAndDoNotDependOnThreads) {
     missed += x.missed;
     EXPECT_EQ(x.collisions, b.pairs[p].collisions) << x.name;
     EXPECT_EQ(x.flagged_free, b.pairs[p].flagged_free) << x.name;
+    // The robot's free configurations are free for every pair: a pair flags
+    // at most those it flags among its own free ones, and at least those it
+    // alone flags; each flagged robot-free configuration has a flagging pair.
+    EXPECT_LE(x.sole_flagged_robot_free, x.flagged_robot_free) << x.name;
+    EXPECT_LE(x.flagged_robot_free, a.flagged_free) << x.name;
+    EXPECT_LE(x.flagged_robot_free, x.flagged_free) << x.name;
+    EXPECT_EQ(x.sole_flagged_robot_free, b.pairs[p].sole_flagged_robot_free) << x.name;
+    EXPECT_DOUBLE_EQ(x.robot_lost_range_pct, 100.0 * static_cast<double>(x.flagged_robot_free) / a.free);
+    sole += x.sole_flagged_robot_free;
+    most_flags = std::max(most_flags, x.flagged_robot_free);
     EXPECT_EQ(x.cls, p < hookquad().d.capsule_pairs.size() ? "capsule" : "joint_space");
   }
   EXPECT_EQ(missed, a.missed);
+  EXPECT_LE(sole, a.flagged_free);
+  EXPECT_GE(a.flagged_free, most_flags);
+  EXPECT_GT(most_flags, 0u);
   EXPECT_EQ(a.colliding, b.colliding);
   EXPECT_EQ(a.flagged_free, b.flagged_free);
   EXPECT_EQ(a.missed, 0u);  // the committed model is conservative (docs/validate.md)
@@ -151,7 +164,8 @@ TEST(CliValidate, JsonHasTheIssuesKeysAndTablesAreChecked) {
   EXPECT_EQ(j["samples"], 1500);
   EXPECT_EQ(j["path"], "float");
   ASSERT_FALSE(j["pairs"].empty());
-  for (const char* key : {"name", "class", "lost_range_pct", "missed"}) EXPECT_TRUE(j["pairs"][0].contains(key)) << key;
+  for (const char* key : {"name", "class", "lost_range_pct", "missed", "robot_lost_range_pct", "sole_robot_lost_range_pct"})
+    EXPECT_TRUE(j["pairs"][0].contains(key)) << key;
   // Tables of another robot: refused, one line naming the folder.
   const auto bad = hycol::test::run_cli({"validate", hycol::test::source_path("host/robots/hookquad/robot.yaml"),
                                          "--samples", "10", "--tables", hycol::test::source_path("generated/solo12")});

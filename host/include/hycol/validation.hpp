@@ -36,6 +36,12 @@ struct PairValidation {
   std::uint64_t free = 0;           // meshes apart
   std::uint64_t flagged_free = 0;   // meshes apart, the model's distance <= 0
   double lost_range_pct = 0;        // 100 flagged_free / free
+  // Its share of the whole robot's loss: of the configurations where no model
+  // pair collides on the meshes, those this pair flags, and those it alone
+  // flags (what the whole robot would gain were this pair exact).
+  std::uint64_t flagged_robot_free = 0, sole_flagged_robot_free = 0;
+  double robot_lost_range_pct = 0;       // 100 flagged_robot_free / robot free
+  double sole_robot_lost_range_pct = 0;  // 100 sole_flagged_robot_free / robot free
 };
 
 struct MissedExample {

@@ -151,7 +151,9 @@ Command register_validate(CLI::App& app) {
                               {"class", p.cls},
                               {"collisions", p.collisions},
                               {"missed", p.missed},
-                              {"lost_range_pct", p.lost_range_pct}});
+                              {"lost_range_pct", p.lost_range_pct},
+                              {"robot_lost_range_pct", p.robot_lost_range_pct},
+                              {"sole_robot_lost_range_pct", p.sole_robot_lost_range_pct}});
       j["missed_examples"] = nlohmann::json::array();
       for (const MissedExample& e : r.missed_examples)
         j["missed_examples"].push_back({{"pair", e.pair}, {"sample", e.sample}, {"q", e.q}});
@@ -169,14 +171,17 @@ Command register_validate(CLI::App& app) {
       std::vector<const PairValidation*> order;
       for (const PairValidation& p : r.pairs) order.push_back(&p);
       std::stable_sort(order.begin(), order.end(), [](const PairValidation* a, const PairValidation* b) {
-        return a->lost_range_pct > b->lost_range_pct;
+        return a->robot_lost_range_pct > b->robot_lost_range_pct;
       });
-      std::printf("  %-32s %-12s %10s %8s %11s\n", "pair (most costly first)", "class", "collisions", "missed",
-                  "lost range");
+      // "own": of the pair's free configurations; "robot": of the whole
+      // robot's free ones, flagged by this pair ("alone": by no other).
+      std::printf("  %-32s %-12s %10s %8s %9s %9s %9s\n", "pair (most costly first)", "class", "collisions", "missed",
+                  "own %", "robot %", "alone %");
       for (const PairValidation* p : order)
-        std::printf("  %-32s %-12s %10llu %8llu %9s %%\n", p->name.c_str(), p->cls.c_str(),
+        std::printf("  %-32s %-12s %10llu %8llu %9s %9s %9s\n", p->name.c_str(), p->cls.c_str(),
                     static_cast<unsigned long long>(p->collisions), static_cast<unsigned long long>(p->missed),
-                    fmt(p->lost_range_pct, 3).c_str());
+                    fmt(p->lost_range_pct, 3).c_str(), fmt(p->robot_lost_range_pct, 3).c_str(),
+                    fmt(p->sole_robot_lost_range_pct, 3).c_str());
       for (const MissedExample& e : r.missed_examples) {
         std::string q;
         for (double v : e.q) q += (q.empty() ? "" : ",") + fmt(v, 6);
