@@ -20,6 +20,8 @@ typedef struct {
   uint32_t crc32_f32, crc32_q;
   uint32_t seed;
   uint32_t count;       /* vectors */
+  uint32_t busiest_first; /* vectors [0, busiest_first): drawn (typical); from there on: the busiest
+                             configurations a seeded search found (the worst case that can occur) */
   uint32_t joint_count; /* columns of q, v, tau */
   uint32_t pair_count;  /* columns of distance */
   /* inputs: float, and the same values in Q27 rad / Q20 rad/s */

@@ -2,7 +2,8 @@
  * host build of the firmware library (the same C sources the cross builds
  * compile).
  *
- *   hycol-fw-golden --out DIR [--count N] [--seed S] [--list] [MODEL...]
+ *   hycol-fw-golden --out DIR [--count N] [--busiest K] [--search S]
+ *                   [--seed SEED] [--list] [MODEL...]
  *
  * For every generated model linked in (all when no MODEL is named) it draws
  * N seeded configurations (q uniform in [-pi, pi], v uniform in [-10, 10]
@@ -18,7 +19,19 @@
  * model has any). Every draw in which a float distance lies within
  * GOLDEN_THRESHOLD_MARGIN of its pair's threshold d0 is redrawn: there the
  * active set, and with it the torque, could differ between two correct libm
- * (newlib vs glibc). Exit status 0 on success, 1 on any error. */
+ * (newlib vs glibc).
+ *
+ * After those N come the K busiest configurations (default 100) a seeded
+ * search finds (#9's worst case over configurations that can occur, not an
+ * artificial "every pair active"): S uniform draws (default 1,000,000), of
+ * those where the model puts every pair apart (every distance >= 0: the
+ * robot inside the set the safety layer keeps it in; the model is
+ * conservative, so the meshes are apart too) the K with the most active
+ * pairs kept (ties: more capsule pairs the broad phase could not cull, i.e.
+ * exact distances), then from each a local
+ * search (GOLDEN_LOCAL_STEPS perturbations of one or two joints, kept when
+ * no less busy) on the float path. Exit status 0 on success, 1 on any
+ * error. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -33,7 +46,12 @@
 #define GOLDEN_MAX_V 10.0
 #define GOLDEN_THRESHOLD_MARGIN 1e-4 /* m or rad */
 #define GOLDEN_MAX_TRIES 100000u
-#define GOLDEN_MAX_COUNT 1024u
+#define GOLDEN_MAX_COUNT 1024u /* plain + busiest vectors */
+#define GOLDEN_DEFAULT_BUSIEST 100u
+#define GOLDEN_DEFAULT_SEARCH 1000000u
+#define GOLDEN_MAX_SEARCH 100000000u
+#define GOLDEN_LOCAL_STEPS 10000u
+#define GOLDEN_LOCAL_STEP_RAD 0.2
 
 #define GOLDEN_Q_ARG(x) x
 
@@ -70,6 +88,7 @@ static uint64_t fnv1a(const char* s) {
 
 typedef struct {
   uint32_t count, joints, pairs;
+  uint32_t busiest_first; /* vectors [busiest_first, count) are the search's */
   float *q, *v, *distance, *tau;
   int32_t *qq, *vq, *distance_q, *tau_q;
   uint8_t *active_count, *active_count_q;
@@ -129,6 +148,118 @@ static int evaluate(const model_entry* m, golden_data* g, uint32_t i, int want) 
   return 1;
 }
 
+/* ------------------------------------------------------ busiest search */
+
+/* How busy a configuration keeps the float path: active pairs first (each
+ * takes the Jacobian and torque path), then capsule pairs the broad phase
+ * cannot cull (each takes the exact segment distance). 0 when some pair is
+ * in contact (distance < 0: not a configuration the robot is kept in) or
+ * a distance lies within GOLDEN_THRESHOLD_MARGIN of its threshold (not a
+ * usable golden vector, see above). */
+static uint32_t busyness(const hycol_model_f32* f, const float* q) {
+  static hycol_data_f32 d;
+  static const float zero_v[HYCOL_MAX_JOINTS];
+  hycol_data_f32_init(&d);
+  if (hycol_evaluate_f32(f, &d, q, zero_v) != HYCOL_OK) return 0u;
+  uint32_t exact = 0u;
+  const uint32_t P = (uint32_t)f->capsule_pair_count + f->joint_space_pair_count;
+  for (uint32_t p = 0; p < P; ++p) {
+    const hycol_gains_f32* gains = p < f->capsule_pair_count ? &f->capsule_gains : &f->joint_space_gains;
+    if (d.distance[p] < 0.0f || fabs((double)d.distance[p] - (double)gains->d0) < GOLDEN_THRESHOLD_MARGIN) return 0u;
+    if (p < f->capsule_pair_count && d.culled[p] == 0u) ++exact;
+  }
+  return 1u + (uint32_t)d.active_count * 256u + exact;
+}
+
+typedef struct {
+  uint32_t score;
+  float q[HYCOL_MAX_JOINTS];
+} candidate;
+
+/* Keeps best[0..k) sorted by falling score (earlier draws first on ties). */
+static void keep_if_busier(candidate* best, uint32_t k, uint32_t* kept, uint32_t score, const float* q, uint32_t J) {
+  if (score == 0u || (*kept == k && score <= best[k - 1u].score)) return;
+  uint32_t at = *kept < k ? (*kept)++ : k - 1u;
+  while (at > 0u && best[at - 1u].score < score) {
+    best[at] = best[at - 1u];
+    --at;
+  }
+  best[at].score = score;
+  memcpy(best[at].q, q, J * sizeof(float));
+}
+
+static float wrap_pi(double x) {
+  while (x > GOLDEN_PI) x -= 2.0 * GOLDEN_PI;
+  while (x < -GOLDEN_PI) x += 2.0 * GOLDEN_PI;
+  return (float)x;
+}
+
+/* Fills vectors [first, first + k) of g; returns 0, or -1 on an error. */
+static int find_busiest(const model_entry* m, golden_data* g, uint32_t first, uint32_t k, uint32_t draws) {
+  const hycol_model_f32* f = m->f32;
+  const uint32_t J = g->joints;
+  candidate* best = calloc(k, sizeof(candidate));
+  if (best == 0) {
+    fprintf(stderr, "hycol-fw-golden: out of memory\n");
+    return -1;
+  }
+  uint32_t kept = 0u;
+  float q[HYCOL_MAX_JOINTS];
+  for (uint32_t s = 0; s < draws; ++s) {
+    for (uint32_t j = 0; j < J; ++j) q[j] = (float)uniform(-GOLDEN_PI, GOLDEN_PI);
+    keep_if_busier(best, k, &kept, busyness(f, q), q, J);
+  }
+  uint32_t uniform_best = kept > 0u ? best[0].score : 0u, improved = 0u;
+  for (uint32_t c = 0; c < kept; ++c) {
+    const uint32_t before = best[c].score;
+    for (uint32_t step = 0; step < GOLDEN_LOCAL_STEPS; ++step) {
+      memcpy(q, best[c].q, J * sizeof(float));
+      const uint32_t moved = 1u + (uint32_t)(splitmix64() % 2u);
+      for (uint32_t n = 0; n < moved; ++n) {
+        const uint32_t j = (uint32_t)(splitmix64() % J);
+        q[j] = wrap_pi((double)q[j] + uniform(-GOLDEN_LOCAL_STEP_RAD, GOLDEN_LOCAL_STEP_RAD));
+      }
+      const uint32_t score = busyness(f, q);
+      if (score != 0u && score >= best[c].score) {
+        best[c].score = score;
+        memcpy(best[c].q, q, J * sizeof(float));
+      }
+    }
+    improved += best[c].score > before;
+  }
+  int status = kept == k ? 0 : -1;
+  if (status != 0)
+    fprintf(stderr, "hycol-fw-golden: %s: only %u of %u draws usable for the busiest vectors\n", m->name, kept, k);
+  uint32_t min_active = 0xFFu, max_active = 0u, sum_active = 0u;
+  for (uint32_t c = 0; status == 0 && c < k; ++c) {
+    const uint32_t i = first + c;
+    for (uint32_t j = 0; j < J; ++j) {
+      const float v = (float)uniform(-GOLDEN_MAX_V, GOLDEN_MAX_V);
+      g->q[i * J + j] = best[c].q[j];
+      g->v[i * J + j] = v;
+      g->qq[i * J + j] = to_fixed((double)best[c].q[j], HYCOL_Q_ANGLE_FRAC);
+      g->vq[i * J + j] = to_fixed((double)v, HYCOL_Q_VELOCITY_FRAC);
+    }
+    const int ok = evaluate(m, g, i, WANT_ANY);
+    if (ok != 1) {
+      if (ok == 0) fprintf(stderr, "hycol-fw-golden: %s: busiest vector %u is within the margin of a threshold\n", m->name, c);
+      status = -1;
+      break;
+    }
+    const uint32_t a = g->active_count[i];
+    sum_active += a;
+    if (a < min_active) min_active = a;
+    if (a > max_active) max_active = a;
+  }
+  if (status == 0)
+    printf("%s: busiest %u of %u uniform draws (most active: %u pairs), then %u local steps each (%u improved): "
+           "%u-%u active pairs, mean %.2f\n",
+           m->name, k, draws, (uniform_best - 1u) / 256u, GOLDEN_LOCAL_STEPS, improved, min_active, max_active,
+           (double)sum_active / k);
+  free(best);
+  return status;
+}
+
 /* --------------------------------------------------------------- output */
 
 static void put_floats(FILE* out, const char* name, const float* x, uint32_t n) {
@@ -172,10 +303,12 @@ static int write_set(const model_entry* m, const golden_data* g, uint32_t seed, 
   const uint32_t J = g->joints, P = g->pairs, N = g->count;
   fprintf(out,
           "/* Golden vectors of model %s (content hash %s, CRC-32 f32 0x%08lx q 0x%08lx):\n"
-          " * %u configurations, seed %u, and the host firmware library's results.\n"
+          " * %u configurations (from %u on: the busiest found by a search), seed %u,\n"
+          " * and the host firmware library's results.\n"
           " * Written by hycol-fw-golden (tests/qemu/golden_gen.c); do not edit. */\n"
           "#include \"golden.h\"\n\n",
-          m->name, m->info->content_hash, (unsigned long)m->info->crc32_f32, (unsigned long)m->info->crc32_q, N, seed);
+          m->name, m->info->content_hash, (unsigned long)m->info->crc32_f32, (unsigned long)m->info->crc32_q, N,
+          g->busiest_first, seed);
   put_floats(out, "q_f32", g->q, N * J);
   put_floats(out, "v_f32", g->v, N * J);
   put_i32s(out, "q_q", g->qq, N * J);
@@ -192,11 +325,11 @@ static int write_set(const model_entry* m, const golden_data* g, uint32_t seed, 
   }
   fprintf(out,
           "\nconst hycol_golden_set hycol_golden_%s = {\n"
-          "    \"%s\", \"%s\", 0x%08lxu, 0x%08lxu, %uu, %uu, %uu, %uu,\n"
+          "    \"%s\", \"%s\", 0x%08lxu, 0x%08lxu, %uu, %uu, %uu, %uu, %uu,\n"
           "    q_f32, v_f32, q_q, v_q,\n"
           "    distance_f32, tau_f32, active_count_f32, active_mask_f32,\n",
           m->name, m->name, m->info->content_hash, (unsigned long)m->info->crc32_f32, (unsigned long)m->info->crc32_q,
-          seed, N, J, P);
+          seed, N, g->busiest_first, J, P);
   if (has_q)
     fprintf(out, "    distance_q, tau_q, active_count_q, active_mask_q};\n");
   else
@@ -210,7 +343,9 @@ static int write_set(const model_entry* m, const golden_data* g, uint32_t seed, 
   return 0;
 }
 
-static int make_set(const model_entry* m, uint32_t count, uint32_t seed, const char* dir) {
+static int make_set(const model_entry* m, uint32_t plain, uint32_t busiest, uint32_t search, uint32_t seed,
+                    const char* dir) {
+  const uint32_t count = plain + busiest;
   const hycol_model_f32* f = m->f32;
   int32_t rc = hycol_model_f32_check(f);
   if (rc != HYCOL_OK) {
@@ -224,6 +359,7 @@ static int make_set(const model_entry* m, uint32_t count, uint32_t seed, const c
   golden_data g;
   memset(&g, 0, sizeof g);
   g.count = count;
+  g.busiest_first = plain;
   g.joints = f->joint_count;
   g.pairs = (uint32_t)f->capsule_pair_count + f->joint_space_pair_count;
   const uint32_t NJ = count * g.joints, NP = count * g.pairs, NM = count * HYCOL_GOLDEN_MASK_WORDS;
@@ -247,9 +383,9 @@ static int make_set(const model_entry* m, uint32_t count, uint32_t seed, const c
   }
   rng_state = (uint64_t)seed ^ fnv1a(m->name);
   uint32_t tries_total = 0u, fallbacks = 0u;
-  for (uint32_t i = 0; status == 0 && i < count; ++i) {
+  for (uint32_t i = 0; status == 0 && i < plain; ++i) {
     int want = WANT_ANY;
-    if (i >= count / 2u) want = i < (3u * count) / 4u ? WANT_NEAR_CAPSULE : WANT_JOINT_SPACE;
+    if (i >= plain / 2u) want = i < (3u * plain) / 4u ? WANT_NEAR_CAPSULE : WANT_JOINT_SPACE;
     if (want == WANT_JOINT_SPACE && f->joint_space_pair_count == 0u) want = WANT_ACTIVE;
     if (want == WANT_NEAR_CAPSULE && f->capsule_pair_count == 0u) want = WANT_ACTIVE;
     int ok = 0;
@@ -279,6 +415,7 @@ static int make_set(const model_entry* m, uint32_t count, uint32_t seed, const c
       status = -1;
     }
   }
+  if (status == 0 && busiest > 0u) status = find_busiest(m, &g, plain, busiest, search);
   if (status == 0) status = write_set(m, &g, seed, dir);
   if (status == 0) {
     uint32_t active = 0u, with_active = 0u, max_active = 0u;
@@ -312,7 +449,7 @@ static int make_set(const model_entry* m, uint32_t count, uint32_t seed, const c
 }
 
 static int usage(FILE* to) {
-  fprintf(to, "usage: hycol-fw-golden --out DIR [--count N] [--seed S] [--list] [MODEL...]\n");
+  fprintf(to, "usage: hycol-fw-golden --out DIR [--count N] [--busiest K] [--search S] [--seed SEED] [--list] [MODEL...]\n");
   return to == stdout ? 0 : 1;
 }
 
@@ -327,7 +464,7 @@ static int parse_u32(const char* s, uint32_t lo, uint32_t hi, uint32_t* out) {
 
 int main(int argc, char** argv) {
   const char* dir = 0;
-  uint32_t count = 64u, seed = 5u;
+  uint32_t count = 64u, busiest = GOLDEN_DEFAULT_BUSIEST, search = GOLDEN_DEFAULT_SEARCH, seed = 5u;
   int list = 0;
   const char* names[64];
   int name_count = 0;
@@ -337,6 +474,10 @@ int main(int argc, char** argv) {
       dir = argv[++i];
     } else if (strcmp(a, "--count") == 0 && i + 1 < argc) {
       if (parse_u32(argv[++i], 1u, GOLDEN_MAX_COUNT, &count) != 0) return usage(stderr);
+    } else if (strcmp(a, "--busiest") == 0 && i + 1 < argc) {
+      if (parse_u32(argv[++i], 0u, GOLDEN_MAX_COUNT, &busiest) != 0) return usage(stderr);
+    } else if (strcmp(a, "--search") == 0 && i + 1 < argc) {
+      if (parse_u32(argv[++i], 1u, GOLDEN_MAX_SEARCH, &search) != 0) return usage(stderr);
     } else if (strcmp(a, "--seed") == 0 && i + 1 < argc) {
       if (parse_u32(argv[++i], 0u, 0xFFFFFFFFu, &seed) != 0) return usage(stderr);
     } else if (strcmp(a, "--list") == 0) {
@@ -354,11 +495,15 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (dir == 0) return usage(stderr);
+  if (count + busiest > GOLDEN_MAX_COUNT || busiest > search) {
+    fprintf(stderr, "hycol-fw-golden: --count + --busiest must be <= %u and --busiest <= --search\n", GOLDEN_MAX_COUNT);
+    return 1;
+  }
   int status = 0;
   for (size_t m = 0; m < MODEL_COUNT; ++m) {
     int wanted = name_count == 0;
     for (int k = 0; k < name_count; ++k) wanted |= strcmp(names[k], models[m].name) == 0;
-    if (wanted && make_set(&models[m], count, seed, dir) != 0) status = 1;
+    if (wanted && make_set(&models[m], count, busiest, search, seed, dir) != 0) status = 1;
   }
   for (int k = 0; k < name_count; ++k) {
     int found = 0;

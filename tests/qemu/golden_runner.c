@@ -14,15 +14,19 @@
  *          0.5 m turn into 5e-5 N.m);
  *   fixed: everything bit-exact;
  * then counts instructions (SysTick under -icount shift=0, see the board):
- *   typical   the golden vectors as they are (mean and max);
- *   worst     a RAM copy of the model whose thresholds d0 exceed every
+ *   typical   the drawn golden vectors as they are (mean and max);
+ *   busiest   the vectors a seeded search found with the most active pairs
+ *             among configurations the robot is kept in (golden_gen.c):
+ *             the worst case that can occur, as far as the search sees;
+ *   worst     an upper bound that cannot occur: a RAM copy of the model
+ *             whose thresholds d0 exceed every
  *             distance (capsule pairs: WORST_CASE_D0_M, beyond the reach of
  *             any bounding sphere, since the golden distances of culled pairs
  *             are only lower bounds), so every pair takes the exact distance
  *             and the Jacobian + torque path;
  *   breakdown RAM copies with parts switched off (pair counts 0, or d0 below
  *             every distance: every capsule pair culled by the broad phase),
- *             means over the vectors;
+ *             means over the drawn vectors;
  * and paints the stack around one evaluation. Prints a SUMMARY line per path;
  * exits 1 (QEMU's status) on any mismatch or error. */
 #include <float.h>
@@ -159,7 +163,7 @@ static stats time_variant_f32(const char* what, int want_all, int want_none) {
   const hycol_golden_set* g = &GOLDEN;
   stats s = {0u, 0u, 0u, 0u};
   const uint32_t pairs = (uint32_t)variant_f32.capsule_pair_count + variant_f32.joint_space_pair_count;
-  for (uint32_t i = 0; i < g->count; ++i) {
+  for (uint32_t i = 0; i < g->busiest_first; ++i) {
     int32_t rc;
     stat_add(&s, time_f32(&variant_f32, i, &rc));
     if (rc != HYCOL_OK) FAIL("f32 %s: vector %u: hycol_evaluate_f32 returned %d", what, (unsigned)i, (int)rc);
@@ -197,13 +201,14 @@ static void run_f32(void) {
   }
 
   /* ---- golden comparison and typical counts */
-  stats typical = {0u, 0u, 0u, 0u};
+  stats typical = {0u, 0u, 0u, 0u}, busiest = {0u, 0u, 0u, 0u};
+  uint32_t busiest_active_min = 0xFFu, busiest_active_max = 0u;
   double max_d = 0.0, max_t_abs = 0.0, max_t_rel = 0.0, max_t_excess = 0.0;
   uint32_t mismatch_d = 0u, mismatch_t = 0u, mismatch_a = 0u, active_total = 0u;
   float min_js = FLT_MAX, max_js = -FLT_MAX;
   for (uint32_t i = 0; i < g->count; ++i) {
     int32_t rc;
-    stat_add(&typical, time_f32(m, i, &rc));
+    stat_add(i < g->busiest_first ? &typical : &busiest, time_f32(m, i, &rc));
     if (rc != HYCOL_OK) {
       FAIL("f32: vector %u: hycol_evaluate_f32 returned %d", (unsigned)i, (int)rc);
       continue;
@@ -238,6 +243,10 @@ static void run_f32(void) {
     uint32_t mask[HYCOL_GOLDEN_MASK_WORDS];
     mask_of(data_f32.active, data_f32.active_count, mask);
     active_total += data_f32.active_count;
+    if (i >= g->busiest_first) {
+      if (data_f32.active_count < busiest_active_min) busiest_active_min = data_f32.active_count;
+      if (data_f32.active_count > busiest_active_max) busiest_active_max = data_f32.active_count;
+    }
     if (data_f32.active_count != g->active_count_f32[i] ||
         memcmp(mask, &g->active_mask_f32[i * HYCOL_GOLDEN_MASK_WORDS], sizeof mask) != 0) {
       ++mismatch_a;
@@ -284,17 +293,21 @@ static void run_f32(void) {
   variant_f32 = *m;
   variant_f32.capsule_gains.d0 = (float)WORST_CASE_D0_M;
   variant_f32.joint_space_gains.d0 = max_js + 0.01f;
-  for (uint32_t i = 0; i < g->count; ++i) {
+  for (uint32_t i = 0; i < g->busiest_first; ++i) {
     const uint32_t s = stack_f32(&variant_f32, i);
     if (s > stack_worst) stack_worst = s;
   }
 
-  printf("   instructions per hycol_evaluate_f32 (call excluded, resolution %u): typical mean %lu max %lu "
-         "(min %lu, %.2f active pairs on average); worst case (all %u pairs active) mean %lu max %lu; "
+  if (busiest.n == 0u) busiest_active_min = 0u;
+  printf("   instructions per hycol_evaluate_f32 (call excluded, resolution %u): typical (%lu drawn vectors) mean %lu "
+         "max %lu (min %lu, %.2f active pairs on average over all vectors); busiest (%lu configurations a search "
+         "found, %lu-%lu active pairs) mean %lu max %lu; every pair active (a bound, cannot occur: all %u pairs) "
+         "mean %lu max %lu; "
          "hycol_model_f32_check %lu\n",
-         (unsigned)(BOARD_INSTRUCTIONS_PER_TICK / REPS), (unsigned long)stat_mean(&typical),
+         (unsigned)(BOARD_INSTRUCTIONS_PER_TICK / REPS), (unsigned long)typical.n, (unsigned long)stat_mean(&typical),
          (unsigned long)typical.max, (unsigned long)typical.min, (double)active_total / (double)g->count,
-         (unsigned)P, (unsigned long)stat_mean(&worst), (unsigned long)worst.max, (unsigned long)(c1 - c0));
+         (unsigned long)busiest.n, (unsigned long)busiest_active_min, (unsigned long)busiest_active_max,
+         (unsigned long)stat_mean(&busiest), (unsigned long)busiest.max, (unsigned)P, (unsigned long)stat_mean(&worst), (unsigned long)worst.max, (unsigned long)(c1 - c0));
   printf("   breakdown (means): FK %lu, capsule placement + bounding spheres %lu, broad phase of %u capsule pairs "
          "(all culled) %lu, %u joint-space distances %lu; at the model's d0 the exact distances of the pairs within "
          "reach + Jacobians and torque of the active ones %ld; every pair active: exact distances + Jacobians + "
@@ -309,10 +322,11 @@ static void run_f32(void) {
          (unsigned long)stack_typical, (unsigned long)stack_worst, (unsigned long)board_stack_size(),
          (unsigned long)sizeof(hycol_data_f32));
   printf("SUMMARY %s f32 %s: %s max_d_err=%.3g max_tau_err=%.3g max_tau_rel=%.3g typical_mean=%lu typical_max=%lu "
-         "worst_mean=%lu worst_max=%lu stack=%lu data=%lu\n",
+         "busiest_mean=%lu busiest_max=%lu worst_mean=%lu worst_max=%lu stack=%lu data=%lu\n",
          g->model, core_name(), failures == failures_before ? "PASS" : "FAIL", max_d, max_t_abs, max_t_rel,
-         (unsigned long)stat_mean(&typical), (unsigned long)typical.max, (unsigned long)stat_mean(&worst),
-         (unsigned long)worst.max, (unsigned long)stack_worst, (unsigned long)sizeof(hycol_data_f32));
+         (unsigned long)stat_mean(&typical), (unsigned long)typical.max, (unsigned long)stat_mean(&busiest),
+         (unsigned long)busiest.max, (unsigned long)stat_mean(&worst), (unsigned long)worst.max,
+         (unsigned long)stack_worst, (unsigned long)sizeof(hycol_data_f32));
 }
 #endif /* HYCOL_GOLDEN_F32 */
 
@@ -357,7 +371,7 @@ static stats time_variant_q(const char* what, int want_all, int want_none) {
   const hycol_golden_set* g = &GOLDEN;
   stats s = {0u, 0u, 0u, 0u};
   const uint32_t pairs = (uint32_t)variant_q.capsule_pair_count + variant_q.joint_space_pair_count;
-  for (uint32_t i = 0; i < g->count; ++i) {
+  for (uint32_t i = 0; i < g->busiest_first; ++i) {
     int32_t rc;
     stat_add(&s, time_q(&variant_q, i, &rc));
     if (rc != HYCOL_OK) FAIL("q %s: vector %u: hycol_evaluate_q returned %d", what, (unsigned)i, (int)rc);
@@ -395,12 +409,13 @@ static void run_q(void) {
     return;
   }
 
-  stats typical = {0u, 0u, 0u, 0u};
+  stats typical = {0u, 0u, 0u, 0u}, busiest = {0u, 0u, 0u, 0u};
+  uint32_t busiest_active_min = 0xFFu, busiest_active_max = 0u;
   uint32_t mismatch_d = 0u, mismatch_t = 0u, mismatch_a = 0u, active_total = 0u;
   int64_t min_js = INT64_MAX, max_js = INT64_MIN;
   for (uint32_t i = 0; i < g->count; ++i) {
     int32_t rc;
-    stat_add(&typical, time_q(m, i, &rc));
+    stat_add(i < g->busiest_first ? &typical : &busiest, time_q(m, i, &rc));
     if (rc != HYCOL_OK) {
       FAIL("q: vector %u: hycol_evaluate_q returned %d", (unsigned)i, (int)rc);
       continue;
@@ -425,6 +440,10 @@ static void run_q(void) {
     uint32_t mask[HYCOL_GOLDEN_MASK_WORDS];
     mask_of(data_q.active, data_q.active_count, mask);
     active_total += data_q.active_count;
+    if (i >= g->busiest_first) {
+      if (data_q.active_count < busiest_active_min) busiest_active_min = data_q.active_count;
+      if (data_q.active_count > busiest_active_max) busiest_active_max = data_q.active_count;
+    }
     if (data_q.active_count != g->active_count_q[i] ||
         memcmp(mask, &g->active_mask_q[i * HYCOL_GOLDEN_MASK_WORDS], sizeof mask) != 0) {
       ++mismatch_a;
@@ -465,18 +484,22 @@ static void run_q(void) {
   variant_q = *m;
   set_d0_q27(&variant_q.capsule_gains, (int64_t)(WORST_CASE_D0_M * (double)(1 << HYCOL_Q_DISTANCE_FRAC)));
   set_d0_q27(&variant_q.joint_space_gains, max_js + margin);
-  for (uint32_t i = 0; i < g->count; ++i) {
+  for (uint32_t i = 0; i < g->busiest_first; ++i) {
     const uint32_t s = stack_q(&variant_q, i);
     if (s > stack_worst) stack_worst = s;
   }
 
   check_stack(stack_typical, stack_worst);
-  printf("   instructions per hycol_evaluate_q (call excluded, resolution %u): typical mean %lu max %lu "
-         "(min %lu, %.2f active pairs on average); worst case (all %u pairs active) mean %lu max %lu; "
+  if (busiest.n == 0u) busiest_active_min = 0u;
+  printf("   instructions per hycol_evaluate_q (call excluded, resolution %u): typical (%lu drawn vectors) mean %lu "
+         "max %lu (min %lu, %.2f active pairs on average over all vectors); busiest (%lu configurations a search "
+         "found, %lu-%lu active pairs) mean %lu max %lu; every pair active (a bound, cannot occur: all %u pairs) "
+         "mean %lu max %lu; "
          "hycol_model_q_check %lu\n",
-         (unsigned)(BOARD_INSTRUCTIONS_PER_TICK / REPS), (unsigned long)stat_mean(&typical),
+         (unsigned)(BOARD_INSTRUCTIONS_PER_TICK / REPS), (unsigned long)typical.n, (unsigned long)stat_mean(&typical),
          (unsigned long)typical.max, (unsigned long)typical.min, (double)active_total / (double)g->count,
-         (unsigned)P, (unsigned long)stat_mean(&worst), (unsigned long)worst.max, (unsigned long)(c1 - c0));
+         (unsigned long)busiest.n, (unsigned long)busiest_active_min, (unsigned long)busiest_active_max,
+         (unsigned long)stat_mean(&busiest), (unsigned long)busiest.max, (unsigned)P, (unsigned long)stat_mean(&worst), (unsigned long)worst.max, (unsigned long)(c1 - c0));
   printf("   breakdown (means): FK %lu, capsule placement + bounding spheres %lu, broad phase of %u capsule pairs "
          "(all culled) %lu, %u joint-space distances %lu; at the model's d0 the exact distances of the pairs within "
          "reach + Jacobians and torque of the active ones %ld; every pair active: exact distances + Jacobians + "
@@ -489,11 +512,12 @@ static void run_q(void) {
   printf("   stack of one evaluation: %lu B typical, %lu B worst case (of %lu); sizeof(hycol_data_q) %lu B\n",
          (unsigned long)stack_typical, (unsigned long)stack_worst, (unsigned long)board_stack_size(),
          (unsigned long)sizeof(hycol_data_q));
-  printf("SUMMARY %s q %s: %s exact=%s typical_mean=%lu typical_max=%lu worst_mean=%lu worst_max=%lu stack=%lu "
-         "data=%lu\n",
+  printf("SUMMARY %s q %s: %s exact=%s typical_mean=%lu typical_max=%lu busiest_mean=%lu busiest_max=%lu "
+         "worst_mean=%lu worst_max=%lu stack=%lu data=%lu\n",
          g->model, core_name(), failures == failures_before ? "PASS" : "FAIL",
          mismatch_d + mismatch_t + mismatch_a == 0u ? "yes" : "no", (unsigned long)stat_mean(&typical),
-         (unsigned long)typical.max, (unsigned long)stat_mean(&worst), (unsigned long)worst.max,
+         (unsigned long)typical.max, (unsigned long)stat_mean(&busiest), (unsigned long)busiest.max,
+         (unsigned long)stat_mean(&worst), (unsigned long)worst.max,
          (unsigned long)stack_worst, (unsigned long)sizeof(hycol_data_q));
 }
 #endif /* HYCOL_GOLDEN_Q */
