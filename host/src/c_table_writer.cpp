@@ -132,6 +132,7 @@ std::string header_file(const SafetyModelDescription& d, const Names& n, const F
     o << "  signs";
     for (int s : p.signs) o << " " << (s < 0 ? "-1" : "+1");
     o << "  offset " << g(p.offset);
+    if (p.offset_kind != d.offset_kind) o << " (" << p.offset_kind << ")";
     if (!p.mirror_of.empty()) o << "  (mirror of " << comment_text(p.mirror_of) << ")";
     o << "\n";
   }

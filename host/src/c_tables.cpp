@@ -339,7 +339,7 @@ FixedTables fixed_tables(const SafetyModelDescription& d, std::vector<FixedForma
 
   Table offsets{"joint_space_pairs[].offset (" + d.offset_kind + ")", "rad", {}, {}, 0.0};
   for (const SafetyJointSpacePair& p : d.joint_space_pairs)
-    offsets.add(p.offset, d.networks[static_cast<std::size_t>(p.network)].file + ": offset_" + d.offset_kind);
+    offsets.add(p.offset, d.networks[static_cast<std::size_t>(p.network)].file + ": offset_" + p.offset_kind);
   const auto offset_q = quantise(offsets, formats, frac, -1, kDistanceFrac, "Q27 distances (|v| < 16)");
   t.offset_frac = u8(frac);
   for (std::size_t i = 0; i < d.joint_space_pairs.size(); ++i) t.joint_space_pairs[i].offset = offset_q[i];

@@ -263,20 +263,30 @@ RobotConfig load_robot_config(const std::string& path) {
       for (const auto& kv : js) {
         const std::string pair = r.key(kv, "joint_space"), where = "joint_space." + pair;
         r.expect_map(kv.second, where);
-        r.check_keys(kv.second, where, {"mirror_of", "signs"});
-        if (!kv.second["mirror_of"]) r.fail(kv.second, where + ".mirror_of", "required key is missing");
-        if (!kv.second["signs"]) r.fail(kv.second, where + ".signs", "required key is missing");
-        RobotConfig::JointSpaceMirror m;
-        m.source = r.string(kv.second["mirror_of"], where + ".mirror_of");
-        const YAML::Node signs = kv.second["signs"];
-        if (!signs.IsSequence()) r.fail(signs, where + ".signs", "expected a list of 1 or -1, one per joint");
-        for (const auto& v : signs) {
-          const double sign = r.number(v, where + ".signs");
-          if (sign != 1 && sign != -1) r.fail(v, where + ".signs", "expected 1 or -1");
-          m.signs.push_back(sign);
+        r.check_keys(kv.second, where, {"mirror_of", "signs", "offset"});
+        if (kv.second["mirror_of"] && !kv.second["signs"]) r.fail(kv.second, where + ".signs", "required with mirror_of");
+        if (kv.second["signs"] && !kv.second["mirror_of"]) r.fail(kv.second, where + ".mirror_of", "required with signs");
+        RobotConfig::JointSpaceEntry m;
+        if (kv.second["mirror_of"]) {
+          m.source = r.string(kv.second["mirror_of"], where + ".mirror_of");
+          if (m.source.empty()) r.fail(kv.second["mirror_of"], where + ".mirror_of", "expected a pair A|B");
+          const YAML::Node signs = kv.second["signs"];
+          if (!signs.IsSequence()) r.fail(signs, where + ".signs", "expected a list of 1 or -1, one per joint");
+          for (const auto& v : signs) {
+            const double sign = r.number(v, where + ".signs");
+            if (sign != 1 && sign != -1) r.fail(v, where + ".signs", "expected 1 or -1");
+            m.signs.push_back(sign);
+          }
+        }
+        if (const YAML::Node o = kv.second["offset"]) {
+          if (m.is_mirror()) r.fail(o, where + ".offset", "a mirror takes its source's offset; set it on " + m.source);
+          const std::string kind = r.string(o, where + ".offset");
+          if (kind == "certified") m.offset = RobotConfig::Offset::Certified;
+          else if (kind == "empirical") m.offset = RobotConfig::Offset::Empirical;
+          else r.fail(o, where + ".offset", "expected certified or empirical, got '" + kind + "'");
         }
         m.line = r.line(kv.first);
-        config.joint_space_mirrors[pair] = m;
+        config.joint_space[pair] = m;
       }
     }
     if (const YAML::Node models = root["models"]) {

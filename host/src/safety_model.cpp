@@ -105,6 +105,26 @@ struct Builder {
   std::map<std::string, int> network_by_pair;
   std::map<std::string, std::pair<double, double>> offsets;  // source pair -> (certified, empirical)
 
+  // The config's joint_space entry of a canonical pair name, or null.
+  const RobotConfig::JointSpaceEntry* joint_space_entry(const std::string& name) const {
+    for (const auto& [key, e] : robot.config.joint_space)
+      if (canonical_pair(key) == name) return &e;
+    return nullptr;
+  }
+
+  // The offset a trained pair's network (and its mirrors') subtracts.
+  RobotConfig::Offset offset_policy(const std::string& source) const {
+    const RobotConfig::JointSpaceEntry* e = joint_space_entry(source);
+    return e && e->offset ? *e->offset : robot.config.safety.offset;
+  }
+  static const char* offset_name(RobotConfig::Offset o) {
+    return o == RobotConfig::Offset::Certified ? "certified" : "empirical";
+  }
+
+  std::string model_file(const std::string& source) const {
+    return (fs::path(models_dir) / model_file_name(source)).string();
+  }
+
   [[noreturn]] void stale(const std::string& what) const {
     throw InputError(d.pairs_path + ": " + what + " (stale: rerun `hycol pairs " + d.config_path + "`)");
   }
@@ -295,14 +315,15 @@ struct Builder {
   int network(const std::string& source, const std::vector<int>& joints) {
     const auto found = network_by_pair.find(source);
     if (found != network_by_pair.end()) return found->second;
-    const std::string file = (fs::path(models_dir) / model_file_name(source)).string();
+    const std::string file = model_file(source);
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {
       const std::string spec = suggested_spec(joints.size());
       std::string tag = "mlp-" + spec;
       std::replace(tag.begin(), tag.end(), ',', '-');
       bool is_source = false;
-      for (const auto& [key, m] : robot.config.joint_space_mirrors) is_source = is_source || canonical_pair(m.source) == source;
+      for (const auto& [key, m] : robot.config.joint_space)
+        is_source = is_source || (m.is_mirror() && canonical_pair(m.source) == source);
       throw InputError(file + ": missing: the trained network of " + source + " (make it with `hycol train " +
                        d.config_path + " --pair '" + source + "' --model " + spec + " -o DIR` and copy DIR/" + tag +
                        ".json to this file" +
@@ -376,9 +397,8 @@ struct Builder {
     if (p.joints.size() > HYCOL_MLP_MAX_JOINTS)
       throw InputError(d.pairs_path + ": " + name + ": " +
                        capacity_error("joints", p.joints.size(), "HYCOL_MLP_MAX_JOINTS", HYCOL_MLP_MAX_JOINTS));
-    const RobotConfig::JointSpaceMirror* mirror = nullptr;
-    for (const auto& [key, m] : robot.config.joint_space_mirrors)
-      if (canonical_pair(key) == name) mirror = &m;
+    const RobotConfig::JointSpaceEntry* entry = joint_space_entry(name);
+    const RobotConfig::JointSpaceEntry* mirror = entry && entry->is_mirror() ? entry : nullptr;
     std::string source = name;
     std::vector<int> source_joints = p.joints;
     p.signs.assign(p.joints.size(), 1);
@@ -387,9 +407,9 @@ struct Builder {
       source = canonical_pair(mirror->source);
       if (source.empty()) throw InputError(at + ".mirror_of: '" + mirror->source + "' is not a pair A|B");
       if (source == name) throw InputError(at + ".mirror_of: a pair cannot mirror itself");
-      for (const auto& [key, m] : robot.config.joint_space_mirrors)
-        if (canonical_pair(key) == source)
-          throw InputError(at + ".mirror_of: " + source + " is itself a mirror; name the trained pair");
+      const RobotConfig::JointSpaceEntry* source_entry = joint_space_entry(source);
+      if (source_entry && source_entry->is_mirror())
+        throw InputError(at + ".mirror_of: " + source + " is itself a mirror; name the trained pair");
       source_joints = pair_joints(source, [&](const std::string& m) { throw InputError(at + ".mirror_of: " + m); });
       if (mirror->signs.size() != p.joints.size() || source_joints.size() != p.joints.size())
         throw InputError(at + ".signs: " + std::to_string(mirror->signs.size()) + " signs for " +
@@ -400,8 +420,47 @@ struct Builder {
     }
     p.network = network(source, source_joints);
     const auto& o = offsets.at(source);
-    p.offset = robot.config.safety.offset == RobotConfig::Offset::Certified ? o.first : o.second;
+    const RobotConfig::Offset policy = offset_policy(source);
+    p.offset = policy == RobotConfig::Offset::Certified ? o.first : o.second;
+    p.offset_kind = offset_name(policy);
     d.joint_space_pairs.push_back(p);
+  }
+
+  // A capsule pair the config names under joint_space: its network's lost
+  // range (the model file's, at the pair's offset) against the capsules'.
+  SafetyModelChoice choose(const std::string& name, const json& pair) {
+    const RobotConfig::JointSpaceEntry* entry = joint_space_entry(name);
+    SafetyModelChoice c;
+    c.pair = name;
+    c.network_pair = entry->is_mirror() ? canonical_pair(entry->source) : name;
+    const RobotConfig::Offset policy = offset_policy(c.network_pair);
+    c.offset_kind = offset_name(policy);
+    const std::string file = model_file(c.network_pair);
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) {
+      const std::string spec = suggested_spec(pair_joints(c.network_pair, [&](const std::string& m) { stale(m); }).size());
+      std::string tag = "mlp-" + spec;
+      std::replace(tag.begin(), tag.end(), ',', '-');
+      throw InputError(file + ": missing: the trained network of " + c.network_pair + ", which " + d.config_path +
+                       " names under joint_space (make it with `hycol train " + d.config_path + " --pair '" +
+                       c.network_pair + "' --model " + spec + " -o DIR` and copy DIR/" + tag +
+                       ".json to this file, or remove the entry to keep the triage's capsules)");
+    }
+    const char* field = policy == RobotConfig::Offset::Certified ? "lost_range_pct_certified" : "lost_range_pct";
+    try {
+      c.network_lost_pct = read_json(file).at(field).get<double>();
+    } catch (const json::exception& e) {
+      throw InputError(file + ": " + field + ": " + e.what());
+    }
+    try {
+      c.capsule_lost_pct = 100.0 * pair.at("capsule_false_positive_rate").get<double>();
+    } catch (const json::exception& e) {
+      stale("pairs: " + name + ": capsule_false_positive_rate: " + e.what());
+    }
+    if (!std::isfinite(c.network_lost_pct) || c.network_lost_pct < 0)
+      throw InputError(file + ": " + field + ": not a percentage");
+    c.joint_space = c.network_lost_pct < c.capsule_lost_pct;
+    return c;
   }
 
   void build_torque_limits() {
@@ -455,6 +514,15 @@ struct Builder {
     d.inputs.push_back({"pairs.json", d.pairs_path, ""});
     for (const SafetyNetwork& n : d.networks)
       d.inputs.push_back({"models/" + fs::path(n.file).filename().generic_string(), n.file, model_file_content(n.file)});
+    // The per-pair choices between capsules and a network: the figures they
+    // were made on (a network file that lost, and so is not among the
+    // networks, still decided the tables).
+    if (!d.model_choices.empty()) {
+      json choices = json::array();
+      for (const SafetyModelChoice& c : d.model_choices)
+        choices.push_back({c.pair, c.network_pair, c.offset_kind, c.capsule_lost_pct, c.network_lost_pct, c.joint_space});
+      d.inputs.push_back({"model choices", "", choices.dump()});
+    }
     d.content_hash = safety_content_hash(d.generator_version, d.inputs);
   }
 };
@@ -539,12 +607,17 @@ SafetyModelDescription describe_safety_model(const Robot& robot, const std::stri
   std::vector<std::string> capsule_pair_names, joint_space_names;
   for (const json& p : b.pairs.at("pairs")) {
     const std::string name = p.at("name").get<std::string>(), cls = p.at("class").get<std::string>();
-    if (cls == "capsule") {
+    std::string taken = cls;
+    if (cls == "capsule" && b.joint_space_entry(name)) {
+      d.model_choices.push_back(b.choose(name, p));
+      if (d.model_choices.back().joint_space) taken = "joint_space";
+    }
+    if (taken == "capsule") {
       capsule_pair_names.push_back(name);
       const std::size_t bar = name.find('|');
       capsule_links.insert(b.body(name.substr(0, bar)).link);
       capsule_links.insert(b.body(name.substr(bar + 1)).link);
-    } else if (cls == "joint_space") {
+    } else if (taken == "joint_space") {
       joint_space_names.push_back(name);
     }
   }

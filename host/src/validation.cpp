@@ -175,6 +175,8 @@ ValidationResult validate_model(const Robot& robot, const SafetyModelDescription
   for (std::size_t p = 0; p < names.size(); ++p) {
     result.pairs[p].name = names[p];
     result.pairs[p].cls = body_pairs.classes[p];
+    for (const SafetyJointSpacePair& jp : d.joint_space_pairs)
+      if (jp.name == names[p]) result.pairs[p].offset_kind = jp.offset_kind;
   }
   for (const ChunkCounts& c : per_chunk) {
     result.colliding += c.colliding;

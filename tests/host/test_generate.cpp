@@ -165,6 +165,16 @@ TEST(SafetyModel, SafetyConfigKeys) {
   EXPECT_EQ(c.safety.torque_limit.at("j1"), 3.0);
   hycol::test::write_file(path, "urdf: x.urdf\nsafety:\n  torque_limit: 2.7\n");
   EXPECT_EQ(*hycol::load_robot_config(path).safety.torque_limit_default, 2.7);
+  hycol::test::write_file(path, "urdf: x.urdf\njoint_space:\n  a|b: {offset: empirical}\n  c|d: {mirror_of: a|b, signs: [1, -1]}\n"
+                                "  e|f: {}\n");
+  const hycol::RobotConfig js = hycol::load_robot_config(path);
+  ASSERT_EQ(js.joint_space.size(), 3u);
+  EXPECT_FALSE(js.joint_space.at("a|b").is_mirror());
+  EXPECT_EQ(js.joint_space.at("a|b").offset, hycol::RobotConfig::Offset::Empirical);
+  EXPECT_EQ(js.joint_space.at("c|d").source, "a|b");
+  EXPECT_EQ(js.joint_space.at("c|d").signs, (std::vector<double>{1, -1}));
+  EXPECT_FALSE(js.joint_space.at("c|d").offset.has_value());
+  EXPECT_FALSE(js.joint_space.at("e|f").is_mirror());
   const std::vector<std::pair<std::string, std::string>> bad{
       {"safety:\n  capsule: {d0: 0.02, gain: 1}\n", ":3: safety.capsule.gain: unknown key"},
       {"safety:\n  capsule: {d0: -1}\n", ":3: safety.capsule.d0: must be positive"},
@@ -174,6 +184,11 @@ TEST(SafetyModel, SafetyConfigKeys) {
       {"safety:\n  torque_limit: {j1: abc}\n", ":3: safety.torque_limit.j1: expected a number"},
       {"safety:\n  speed: 3\n", ":3: safety.speed: unknown key"},
       {"models: [a]\n", ":2: models: expected a string"},
+      {"joint_space:\n  a|b: {signs: [1]}\n", ":3: joint_space.a|b.mirror_of: required with signs"},
+      {"joint_space:\n  a|b: {mirror_of: c|d}\n", ":3: joint_space.a|b.signs: required with mirror_of"},
+      {"joint_space:\n  a|b: {offset: best}\n", ":3: joint_space.a|b.offset: expected certified or empirical"},
+      {"joint_space:\n  a|b: {mirror_of: c|d, signs: [1], offset: empirical}\n",
+       ":3: joint_space.a|b.offset: a mirror takes its source's offset"},
   };
   for (const auto& [yaml, message] : bad) {
     hycol::test::write_file(path, "urdf: x.urdf\n" + yaml);
@@ -217,6 +232,90 @@ std::string copy_hookquad() {
   fs::create_directories(fs::path(dir) / "models");
   for (const auto& e : fs::directory_iterator(from / "models")) fs::copy_file(e.path(), fs::path(dir) / "models" / e.path().filename());
   return dir;
+}
+
+// A capsule pair the config names under joint_space is modelled by
+// whichever loses less of the free range: its network (the model file's
+// figure at the pair's offset) or its capsules (pairs.json's).
+void write_lower_leg_network(const std::string& robot, double lost_pct, double lost_certified_pct) {
+  nlohmann::json m;
+  m["pair"] = "FL_LOWER_LEG|base_link";
+  m["joints"] = {"FL_HAA", "FL_HFE", "FL_KFE"};
+  std::vector<double> p(6 * 4 + 4 + 4 + 1);
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = 0.01 * static_cast<double>(i % 7) - 0.03;
+  m["model_data"] = {{"kind", "mlp"}, {"layers", {6, 4, 1}}, {"parameters", p}};
+  m["offset_certified"] = 0.5;
+  m["offset_empirical"] = 0.1;
+  m["lost_range_pct"] = lost_pct;
+  m["lost_range_pct_certified"] = lost_certified_pct;
+  hycol::test::write_file(robot + "/models/FL_LOWER_LEG+base_link.json", m.dump(2));
+}
+
+TEST(SafetyModel, CapsulePairNamedUnderJointSpaceTakesTheModelThatLosesLess) {
+  const std::string robot = copy_hookquad();
+  const hycol::SafetyModelDescription before = hycol::describe_safety_model(hycol::load_robot(robot + "/robot.yaml"));
+  std::string yaml = hycol::test::read_file(robot + "/robot.yaml");
+  yaml.replace(yaml.find("joint_space:\n"), 13,
+               "joint_space:\n  FL_LOWER_LEG|base_link: {offset: empirical}\n"
+               "  FR_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [-1, 1, 1]}\n");
+  hycol::test::write_file(robot + "/robot.yaml", yaml);
+  auto count_named = [](const hycol::SafetyModelDescription& d, const std::string& name) {
+    std::size_t capsule = 0, joint_space = 0;
+    for (const auto& p : d.capsule_pairs) capsule += p.name == name;
+    for (const auto& p : d.joint_space_pairs) joint_space += p.name == name;
+    return std::make_pair(capsule, joint_space);
+  };
+
+  // The network loses less at its (empirical) offset: both pairs take it.
+  write_lower_leg_network(robot, 0.5, 99.0);
+  hycol::SafetyModelDescription d = hycol::describe_safety_model(hycol::load_robot(robot + "/robot.yaml"));
+  ASSERT_EQ(d.model_choices.size(), 2u);
+  for (const auto& c : d.model_choices) {
+    EXPECT_EQ(c.network_pair, "FL_LOWER_LEG|base_link") << c.pair;
+    EXPECT_EQ(c.offset_kind, "empirical") << c.pair;
+    EXPECT_DOUBLE_EQ(c.network_lost_pct, 0.5) << c.pair;
+    EXPECT_GT(c.capsule_lost_pct, 0.5) << c.pair;
+    EXPECT_TRUE(c.joint_space) << c.pair;
+  }
+  for (const char* name : {"FL_LOWER_LEG|base_link", "FR_LOWER_LEG|base_link"}) {
+    EXPECT_EQ(count_named(d, name), std::make_pair(std::size_t{0}, std::size_t{1})) << name;
+    for (const auto& p : d.joint_space_pairs) {
+      if (p.name != name) continue;
+      EXPECT_EQ(p.offset_kind, "empirical");
+      EXPECT_DOUBLE_EQ(p.offset, 0.1);
+    }
+  }
+  EXPECT_EQ(d.networks.size(), before.networks.size() + 1);
+  EXPECT_EQ(d.joint_space_pairs.size(), before.joint_space_pairs.size() + 2);
+  EXPECT_EQ(count_named(d, "HL_LOWER_LEG|base_link").first, 1u);  // not named: capsules
+  EXPECT_EQ(d.offset_kind, "certified");  // the other pairs keep safety's
+  for (const auto& p : d.joint_space_pairs) {
+    if (p.name.find("UPPER_LEG|base_link") == std::string::npos) continue;
+    EXPECT_EQ(p.offset_kind, "certified") << p.name;
+  }
+  const std::string taken = d.content_hash;
+
+  // The same network losing more than the capsules (certified offset): capsules.
+  yaml.replace(yaml.find("{offset: empirical}"), 19, "{offset: certified}");
+  hycol::test::write_file(robot + "/robot.yaml", yaml);
+  d = hycol::describe_safety_model(hycol::load_robot(robot + "/robot.yaml"));
+  ASSERT_EQ(d.model_choices.size(), 2u);
+  for (const auto& c : d.model_choices) {
+    EXPECT_EQ(c.offset_kind, "certified");
+    EXPECT_DOUBLE_EQ(c.network_lost_pct, 99.0);
+    EXPECT_FALSE(c.joint_space) << c.pair;
+  }
+  EXPECT_EQ(d.capsule_pairs.size(), before.capsule_pairs.size());
+  EXPECT_EQ(d.networks.size(), before.networks.size());
+  EXPECT_NE(d.content_hash, taken);
+  EXPECT_NE(d.content_hash, before.content_hash);  // the choice is an input even when the capsules win
+
+  // The model file missing: one line naming it and how to make it.
+  fs::remove(robot + "/models/FL_LOWER_LEG+base_link.json");
+  const auto r = run_cli({"generate", robot + "/robot.yaml", "-o", temp_dir("out")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("FL_LOWER_LEG+base_link.json: missing"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("hycol train"), std::string::npos) << r.err;
 }
 
 TEST(CliGenerate, SameInputsSameBytesAndNoAbsolutePaths) {

@@ -40,14 +40,23 @@ struct RobotConfig {
   // with the fitted ones in reports (e.g. Solo-12's published capsules).
   std::map<std::string, PinnedCapsule> capsules;
   std::map<std::string, PinnedCapsule> reference_capsules;
-  // `joint_space`: PAIR: {mirror_of: PAIR, signs: [±1, ...]}: the pair's
-  // model is the other's with q_R(this) = signs ⊙ q_R(other), joint by joint.
-  struct JointSpaceMirror {
-    std::string source;
+  enum class Offset { Certified, Empirical };
+  // `joint_space`: PAIR: {[mirror_of: PAIR, signs: [±1, ...]], [offset:
+  // certified|empirical]}. With mirror_of, the pair's model is the other's
+  // with q_R(this) = signs ⊙ q_R(other), joint by joint. A pair named here
+  // that the triage gave to capsules is a candidate for its trained network:
+  // `hycol generate` takes whichever loses less of the free range. `offset`
+  // overrides safety.joint_space.offset for a trained (not mirrored) pair and
+  // its mirrors (a certificate that does not converge leaves the empirical
+  // one; the reports say which pairs use it).
+  struct JointSpaceEntry {
+    std::string source;                 // mirror_of; empty: not a mirror
     std::vector<double> signs;
+    std::optional<Offset> offset;
     int line = 0;
+    bool is_mirror() const { return !source.empty(); }
   };
-  std::map<std::string, JointSpaceMirror> joint_space_mirrors;
+  std::map<std::string, JointSpaceEntry> joint_space;
   // `models`: folder of the trained joint-space networks (`hycol generate`),
   // relative to this file. Empty: not given (default "models").
   std::string models;
@@ -56,7 +65,6 @@ struct RobotConfig {
   struct SafetyGains {
     double d0 = 0, ke = 0, kv = 0;
   };
-  enum class Offset { Certified, Empirical };
   struct Safety {
     SafetyGains capsule{0.02, 100.0, 1.0};      // m, N/m, N·s/m
     SafetyGains joint_space{0.2, 2.0, 0.05};    // rad, N·m/rad, N·m·s/rad

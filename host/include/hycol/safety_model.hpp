@@ -59,7 +59,20 @@ struct SafetyJointSpacePair {
   std::vector<int> joints;           // q indices of the network's inputs
   std::vector<int> signs;            // ±1: the network sees signs[i] * q[joints[i]]
   double offset = 0;                 // d_off, rad (the source's, for a mirror)
+  std::string offset_kind;           // "certified" or "empirical" (the config's joint_space.PAIR.offset, else safety's)
   std::string mirror_of;             // "" or the source pair
+};
+
+// A pair the triage gave to capsules that the config names under
+// joint_space: the generator takes whichever model loses less of the free
+// range (capsules: pairs.json's figure on the triage's samples; network: its
+// model file's, on its held-out test set, at the pair's offset).
+struct SafetyModelChoice {
+  std::string pair;                  // "A|B"
+  std::string network_pair;          // the trained pair (itself, or its mirror source)
+  std::string offset_kind;           // of the network's figure
+  double capsule_lost_pct = 0, network_lost_pct = 0;
+  bool joint_space = false;          // taken: the network
 };
 
 struct SafetyInput {
@@ -82,7 +95,8 @@ struct SafetyModelDescription {
   std::vector<SafetyNetwork> networks;
   std::vector<SafetyJointSpacePair> joint_space_pairs;  // pairs.json order
   RobotConfig::SafetyGains capsule_gains, joint_space_gains;
-  std::string offset_kind;                         // "certified" or "empirical"
+  std::string offset_kind;                         // "certified" or "empirical": safety.joint_space.offset
+  std::vector<SafetyModelChoice> model_choices;    // pairs.json order
   std::vector<double> torque_limit;                // per joint, N·m
   std::vector<std::string> torque_limit_source;    // per joint: "safety.torque_limit...", "URDF effort"
   std::vector<SafetyInput> inputs;                 // what content_hash covers, in hash order

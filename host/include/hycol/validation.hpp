@@ -31,6 +31,7 @@ struct ValidationOptions {
 struct PairValidation {
   std::string name;                 // "A|B"
   std::string cls;                  // "capsule" or "joint_space"
+  std::string offset_kind;          // joint-space pairs: "certified" or "empirical"; "" for capsules
   std::uint64_t collisions = 0;     // mesh collisions
   std::uint64_t missed = 0;         // mesh collision, the model's distance > 0
   std::uint64_t free = 0;           // meshes apart

@@ -27,10 +27,17 @@ reference_capsules:
 # The four shoulders are mirror images: q_R(FR) = (-HAA, HFE) of FL's, the
 # hind legs mirror the front ones front to back (HFE, KFE flip). `hycol
 # mirror` derives their models from FL's and checks them on their own samples.
+# The lower legs against the base: the triage's capsules (the base as 4)
+# lose ~6.5 % of the free range each, FL's 3-D network [6,16,8,1] 3.25 % with
+# its empirical offset, so `hycol generate` takes the network (docs/generate.md).
+# Its certificate does not converge in 3-D (0.245 rad, 10.3 % lost after
+# 2,000,000 checks), hence `offset: empirical` (0 false negatives on 1,000,000
+# held-out configurations for FL and, with FL's offset, for each mirror).
 joint_space:
   FR_UPPER_LEG|base_link: {mirror_of: FL_UPPER_LEG|base_link, signs: [-1, 1]}
   HL_UPPER_LEG|base_link: {mirror_of: FL_UPPER_LEG|base_link, signs: [1, -1]}
   HR_UPPER_LEG|base_link: {mirror_of: FL_UPPER_LEG|base_link, signs: [-1, -1]}
+  FL_LOWER_LEG|base_link: {offset: empirical}
   FR_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [-1, 1, 1]}
   HL_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [1, -1, -1]}
   HR_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [-1, -1, -1]}

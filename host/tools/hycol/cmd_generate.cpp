@@ -51,7 +51,6 @@ void print_pair_table(const SafetyModelDescription& d) {
     by_name[p.at("name").get<std::string>()] = p;
     ++class_count[p.at("class").get<std::string>()];
   }
-  const bool certified = d.offset_kind == "certified";
   std::printf("%-28s %-12s %-34s %-12s %-11s %s\n", "pair", "class", "model", "offset", "lost range",
               "false negatives");
   for (const SafetyCapsulePair& cp : d.capsule_pairs) {
@@ -72,6 +71,8 @@ void print_pair_table(const SafetyModelDescription& d) {
     char offset[32];
     std::snprintf(offset, sizeof offset, "%.4g rad", jp.offset);
     std::string lost = "", fn = "";
+    const bool certified = jp.offset_kind == "certified";
+    if (jp.offset_kind != d.offset_kind) std::snprintf(offset, sizeof offset, "%.4g rad (%s)", jp.offset, jp.offset_kind.c_str());
     if (jp.mirror_of.empty()) {
       const nlohmann::json m = read_json(net.file);
       lost = percent(m.at(certified ? "lost_range_pct_certified" : "lost_range_pct"));
@@ -91,8 +92,13 @@ void print_pair_table(const SafetyModelDescription& d) {
   for (const auto& [c, n] : class_count)
     if (c != "capsule" && c != "joint_space") others += (others.empty() ? "" : ", ") + c + " " + std::to_string(n);
   const std::size_t disabled = pairs.contains("disabled") && pairs.at("disabled").is_array() ? pairs.at("disabled").size() : 0;
-  std::printf("not modelled: %s%s%zu disabled (SRDF / ignore_pairs); offsets: %s\n", others.c_str(),
-              others.empty() ? "" : ", ", disabled, d.offset_kind.c_str());
+  std::string empirical;
+  for (const SafetyJointSpacePair& jp : d.joint_space_pairs)
+    if (jp.offset_kind != d.offset_kind) empirical += (empirical.empty() ? "" : ", ") + jp.name;
+  const std::string other_kind = d.offset_kind == "certified" ? "empirical" : "certified";
+  std::printf("not modelled: %s%s%zu disabled (SRDF / ignore_pairs); offsets: %s%s%s\n", others.c_str(),
+              others.empty() ? "" : ", ", disabled, d.offset_kind.c_str(),
+              empirical.empty() ? "" : (", " + other_kind + " for ").c_str(), empirical.c_str());
 }
 
 }  // namespace
@@ -141,6 +147,10 @@ Command register_generate(CLI::App& app) {
     std::printf("wrote %s/{%s} in %.2f s\n", args->dir.c_str(), written.c_str(), seconds);
     if (!removed.empty())
       std::printf("removed %s/{%s}: no can: section, no gateway configuration\n", args->dir.c_str(), removed.c_str());
+    for (const SafetyModelChoice& c : d.model_choices)
+      std::printf("  %s: capsules lose %s, the network%s (%s offset) %s: %s\n", c.pair.c_str(),
+                  percent(c.capsule_lost_pct).c_str(), c.network_pair == c.pair ? "" : (" of " + c.network_pair).c_str(),
+                  c.offset_kind.c_str(), percent(c.network_lost_pct).c_str(), c.joint_space ? "network" : "capsules");
     if (args->table) print_pair_table(d);
     return 0;
   };

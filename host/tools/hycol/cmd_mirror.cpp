@@ -56,9 +56,9 @@ Command register_mirror(CLI::App& app) {
     const Robot robot = load(args->robot);
     const JointSpaceProblem problem = joint_space_problem(robot, args->pair);
     const std::string config = robot.config.path.empty() ? robot.urdf_path : robot.config.path;
-    const RobotConfig::JointSpaceMirror* entry = nullptr;
-    for (const auto& [name, m] : robot.config.joint_space_mirrors)
-      if (joint_space_problem(robot, name).pair == problem.pair) entry = &m;
+    const RobotConfig::JointSpaceEntry* entry = nullptr;
+    for (const auto& [name, m] : robot.config.joint_space)
+      if (m.is_mirror() && joint_space_problem(robot, name).pair == problem.pair) entry = &m;
     if (!entry) throw InputError(config + ": joint_space." + problem.pair + ": no mirror_of entry for this pair");
     const std::string at = config + ":" + std::to_string(entry->line) + ": joint_space." + problem.pair;
     const JointSpaceProblem source = joint_space_problem(robot, entry->source);

@@ -146,7 +146,7 @@ Command register_validate(CLI::App& app) {
       j["missed"] = r.missed;
       j["lost_range_pct"] = r.lost_range_pct;
       j["pairs"] = nlohmann::json::array();
-      for (const PairValidation& p : r.pairs)
+      for (const PairValidation& p : r.pairs) {
         j["pairs"].push_back({{"name", p.name},
                               {"class", p.cls},
                               {"collisions", p.collisions},
@@ -154,6 +154,8 @@ Command register_validate(CLI::App& app) {
                               {"lost_range_pct", p.lost_range_pct},
                               {"robot_lost_range_pct", p.robot_lost_range_pct},
                               {"sole_robot_lost_range_pct", p.sole_robot_lost_range_pct}});
+        if (!p.offset_kind.empty()) j["pairs"].back()["offset"] = p.offset_kind;
+      }
       j["missed_examples"] = nlohmann::json::array();
       for (const MissedExample& e : r.missed_examples)
         j["missed_examples"].push_back({{"pair", e.pair}, {"sample", e.sample}, {"q", e.q}});
@@ -178,10 +180,11 @@ Command register_validate(CLI::App& app) {
       std::printf("  %-32s %-12s %10s %8s %9s %9s %9s\n", "pair (most costly first)", "class", "collisions", "missed",
                   "own %", "robot %", "alone %");
       for (const PairValidation* p : order)
-        std::printf("  %-32s %-12s %10llu %8llu %9s %9s %9s\n", p->name.c_str(), p->cls.c_str(),
+        std::printf("  %-32s %-12s %10llu %8llu %9s %9s %9s%s\n", p->name.c_str(), p->cls.c_str(),
                     static_cast<unsigned long long>(p->collisions), static_cast<unsigned long long>(p->missed),
                     fmt(p->lost_range_pct, 3).c_str(), fmt(p->robot_lost_range_pct, 3).c_str(),
-                    fmt(p->sole_robot_lost_range_pct, 3).c_str());
+                    fmt(p->sole_robot_lost_range_pct, 3).c_str(),
+                    p->offset_kind == "empirical" ? "  (empirical offset: not certified)" : "");
       for (const MissedExample& e : r.missed_examples) {
         std::string q;
         for (double v : e.q) q += (q.empty() ? "" : ",") + fmt(v, 6);
