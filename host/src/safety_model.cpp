@@ -121,6 +121,43 @@ struct Builder {
     return o == RobotConfig::Offset::Certified ? "certified" : "empirical";
   }
 
+  // A mirror's own check (`hycol mirror`'s model file, copied to the models
+  // folder under the mirror's name): its offsets and lost range on its own
+  // samples. Empty when there is none.
+  struct MirrorCheck {
+    std::string file;
+    double offset_certified = 0, offset_empirical = 0, lost_pct = 0, lost_certified_pct = 0;
+  };
+  std::optional<MirrorCheck> mirror_check(const std::string& name, const std::string& source) const {
+    const std::string file = model_file(name);
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec)) return std::nullopt;
+    MirrorCheck m;
+    m.file = file;
+    std::string field = "pair";
+    try {
+      const json j = read_json(file);
+      if (j.at("pair").get<std::string>() != name)
+        throw InputError(file + ": pair: holds " + j.at("pair").get<std::string>() + ", not " + name);
+      field = "mirror_of";
+      if (!j.contains("mirror_of") || canonical_pair(j.at("mirror_of").get<std::string>()) != source)
+        throw InputError(file + ": mirror_of: " + name + " mirrors " + source +
+                         " in the config; this file is not `hycol mirror`'s check of it");
+      for (auto [key, value] : {std::pair<const char*, double*>{"offset_certified", &m.offset_certified},
+                                {"offset_empirical", &m.offset_empirical},
+                                {"lost_range_pct", &m.lost_pct},
+                                {"lost_range_pct_certified", &m.lost_certified_pct}}) {
+        field = key;
+        *value = j.at(key).get<double>();
+        if (!std::isfinite(*value) || *value < 0) throw InputError(file + ": " + key + ": not a finite value >= 0");
+      }
+    } catch (const json::exception& e) {
+      throw InputError(file + ": " + field + ": " + e.what());
+    }
+    return m;
+  }
+  std::vector<std::string> mirror_check_files;
+
   std::string model_file(const std::string& source) const {
     return (fs::path(models_dir) / model_file_name(source)).string();
   }
@@ -421,7 +458,16 @@ struct Builder {
     p.network = network(source, source_joints);
     const auto& o = offsets.at(source);
     const RobotConfig::Offset policy = offset_policy(source);
-    p.offset = policy == RobotConfig::Offset::Certified ? o.first : o.second;
+    const bool certified = policy == RobotConfig::Offset::Certified;
+    p.offset = certified ? o.first : o.second;
+    // A mirror checked on its own samples never takes less than that check
+    // asks for: its meshes are a mirror image only up to modelling detail.
+    if (mirror)
+      if (const auto check = mirror_check(name, source)) {
+        p.offset = std::max(p.offset, certified ? check->offset_certified : check->offset_empirical);
+        mirror_check_files.push_back(check->file);
+        p.mirror_check = check->file;
+      }
     p.offset_kind = offset_name(policy);
     d.joint_space_pairs.push_back(p);
   }
@@ -452,6 +498,11 @@ struct Builder {
     } catch (const json::exception& e) {
       throw InputError(file + ": " + field + ": " + e.what());
     }
+    if (entry->is_mirror())
+      if (const auto check = mirror_check(name, c.network_pair))
+        c.network_lost_pct = std::max(c.network_lost_pct, policy == RobotConfig::Offset::Certified
+                                                              ? check->lost_certified_pct
+                                                              : check->lost_pct);
     try {
       c.capsule_lost_pct = 100.0 * pair.at("capsule_false_positive_rate").get<double>();
     } catch (const json::exception& e) {
@@ -514,6 +565,8 @@ struct Builder {
     d.inputs.push_back({"pairs.json", d.pairs_path, ""});
     for (const SafetyNetwork& n : d.networks)
       d.inputs.push_back({"models/" + fs::path(n.file).filename().generic_string(), n.file, model_file_content(n.file)});
+    for (const std::string& f : mirror_check_files)
+      d.inputs.push_back({"models/" + fs::path(f).filename().generic_string(), f, model_file_content(f)});
     // The per-pair choices between capsules and a network: the figures they
     // were made on (a network file that lost, and so is not among the
     // networks, still decided the tables).
@@ -598,7 +651,7 @@ SafetyModelDescription describe_safety_model(const Robot& robot, const std::stri
   d.joint_space_gains = config.safety.joint_space;
   d.offset_kind = config.safety.offset == RobotConfig::Offset::Certified ? "certified" : "empirical";
 
-  Builder b{robot, model, d, safety_models_dir(robot, models_dir), collision_bodies(model), {}, {}, {}, {}};
+  Builder b{robot, model, d, safety_models_dir(robot, models_dir), collision_bodies(model), {}, {}, {}, {}, {}};
   for (std::size_t i = 0; i < b.bodies.size(); ++i)
     b.body_by_name[model.links[static_cast<std::size_t>(b.bodies[i].link)].name] = static_cast<int>(i);
   b.read_pairs();

@@ -310,6 +310,33 @@ TEST(SafetyModel, CapsulePairNamedUnderJointSpaceTakesTheModelThatLosesLess) {
   EXPECT_NE(d.content_hash, taken);
   EXPECT_NE(d.content_hash, before.content_hash);  // the choice is an input even when the capsules win
 
+  // A mirror's own check (`hycol mirror`'s file under the mirror's name)
+  // raises its offset when it asks for more, never lowers it.
+  yaml.replace(yaml.find("{offset: certified}"), 19, "{offset: empirical}");
+  hycol::test::write_file(robot + "/robot.yaml", yaml);
+  auto mirror_offset = [&](double own_empirical, const std::string& mirror_of) {
+    nlohmann::json m = nlohmann::json::parse(hycol::test::read_file(robot + "/models/FL_LOWER_LEG+base_link.json"));
+    m["pair"] = "FR_LOWER_LEG|base_link";
+    m["mirror_of"] = mirror_of;
+    m["offset_empirical"] = own_empirical;
+    m["lost_range_pct"] = 0.7;
+    hycol::test::write_file(robot + "/models/FR_LOWER_LEG+base_link.json", m.dump(2));
+    const hycol::SafetyModelDescription dm = hycol::describe_safety_model(hycol::load_robot(robot + "/robot.yaml"));
+    double offset = -1;
+    for (const auto& p : dm.joint_space_pairs)
+      if (p.name == "FR_LOWER_LEG|base_link") offset = p.offset;
+    for (const auto& c : dm.model_choices) {
+      if (c.pair != "FR_LOWER_LEG|base_link") continue;
+      EXPECT_DOUBLE_EQ(c.network_lost_pct, 0.7);  // the larger figure
+    }
+    return offset;
+  };
+  EXPECT_DOUBLE_EQ(mirror_offset(0.125, "FL_LOWER_LEG|base_link"), 0.125);
+  EXPECT_DOUBLE_EQ(mirror_offset(0.05, "FL_LOWER_LEG|base_link"), 0.1);
+  const std::string wrong = hycol::test::input_error([&] { mirror_offset(0.125, "HL_LOWER_LEG|base_link"); });
+  EXPECT_NE(wrong.find("FR_LOWER_LEG+base_link.json: mirror_of"), std::string::npos) << wrong;
+  fs::remove(robot + "/models/FR_LOWER_LEG+base_link.json");
+
   // The model file missing: one line naming it and how to make it.
   fs::remove(robot + "/models/FL_LOWER_LEG+base_link.json");
   const auto r = run_cli({"generate", robot + "/robot.yaml", "-o", temp_dir("out")});

@@ -61,6 +61,7 @@ struct SafetyJointSpacePair {
   double offset = 0;                 // d_off, rad (the source's, for a mirror)
   std::string offset_kind;           // "certified" or "empirical" (the config's joint_space.PAIR.offset, else safety's)
   std::string mirror_of;             // "" or the source pair
+  std::string mirror_check;          // a mirror's own `hycol mirror` file in the models folder, or ""
 };
 
 // A pair the triage gave to capsules that the config names under

@@ -82,8 +82,15 @@ void print_pair_table(const SafetyModelDescription& d) {
       std::string signs;
       for (const int s : jp.signs) signs += s > 0 ? "+" : "-";
       model += " = " + jp.mirror_of.substr(0, jp.mirror_of.find('_')) + " (" + signs + ")";
-      lost = "as source";
-      fn = "mirror: checked by hycol mirror";
+      if (jp.mirror_check.empty()) {
+        lost = "as source";
+        fn = "mirror: checked by hycol mirror";
+      } else {  // its own check: the figures at its own offset (the tables' when it is the larger)
+        const nlohmann::json m = read_json(jp.mirror_check);
+        lost = percent(m.at(certified ? "lost_range_pct_certified" : "lost_range_pct"));
+        fn = std::to_string(m.at(certified ? "false_negatives_certified" : "false_negatives").get<long>()) + " of " +
+             std::to_string(m.at("test_size").get<long>()) + " own tests";
+      }
     }
     std::printf("%-28s %-12s %-34s %-12s %-11s %s\n", jp.name.c_str(), "joint_space", model.c_str(), offset,
                 lost.c_str(), fn.c_str());
