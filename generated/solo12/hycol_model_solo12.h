@@ -7,8 +7,8 @@
  * content hash 5e80d5b5b4156275  FNV-1a 64 of the generator version and of every input below
  *                                 (name, size, bytes; names relative to the robot config's folder,
  *                                 package files by their package:// URL)
- * crc32_f32    0x502BD7D1        CRC-32 of the float tables' canonical serialisation
- * crc32_q      0x0B22F995        CRC-32 of the fixed-point tables' canonical serialisation
+ * crc32_f32    0xE616A856        CRC-32 of the float tables' canonical serialisation
+ * crc32_q      0x855A7198        CRC-32 of the fixed-point tables' canonical serialisation
  *
  * Inputs:
  *   robot.yaml
@@ -52,13 +52,13 @@
  *   11 HR_KFE 2.7  (safety.torque_limit)
  *
  * Joint-space pairs (pair index, name, network, joints, signs, offset rad):
- *   32 FL_LOWER_LEG|base_link  network 0 (6,16,8,1)  joints FL_HAA FL_HFE FL_KFE  signs +1 +1 +1  offset 0.0666095 (empirical)
+ *   32 FL_LOWER_LEG|base_link  network 0 (6,16,8,1)  joints FL_HAA FL_HFE FL_KFE  signs +1 +1 +1  offset 0.0701828 (empirical)
  *   33 FL_UPPER_LEG|base_link  network 1 (4,10,10,1)  joints FL_HAA FL_HFE  signs +1 +1  offset 0.00860694
  *   34 FR_LOWER_LEG|base_link  network 0 (6,16,8,1)  joints FR_HAA FR_HFE FR_KFE  signs -1 +1 +1  offset 0.0701828 (empirical)  (mirror of FL_LOWER_LEG|base_link)
  *   35 FR_UPPER_LEG|base_link  network 1 (4,10,10,1)  joints FR_HAA FR_HFE  signs -1 +1  offset 0.00860694  (mirror of FL_UPPER_LEG|base_link)
- *   36 HL_LOWER_LEG|base_link  network 0 (6,16,8,1)  joints HL_HAA HL_HFE HL_KFE  signs +1 -1 -1  offset 0.0673766 (empirical)  (mirror of FL_LOWER_LEG|base_link)
+ *   36 HL_LOWER_LEG|base_link  network 0 (6,16,8,1)  joints HL_HAA HL_HFE HL_KFE  signs +1 -1 -1  offset 0.0701828 (empirical)  (mirror of FL_LOWER_LEG|base_link)
  *   37 HL_UPPER_LEG|base_link  network 1 (4,10,10,1)  joints HL_HAA HL_HFE  signs +1 -1  offset 0.00860694  (mirror of FL_UPPER_LEG|base_link)
- *   38 HR_LOWER_LEG|base_link  network 0 (6,16,8,1)  joints HR_HAA HR_HFE HR_KFE  signs -1 -1 -1  offset 0.0696374 (empirical)  (mirror of FL_LOWER_LEG|base_link)
+ *   38 HR_LOWER_LEG|base_link  network 0 (6,16,8,1)  joints HR_HAA HR_HFE HR_KFE  signs -1 -1 -1  offset 0.0701828 (empirical)  (mirror of FL_LOWER_LEG|base_link)
  *   39 HR_UPPER_LEG|base_link  network 1 (4,10,10,1)  joints HR_HAA HR_HFE  signs -1 -1  offset 0.00860694  (mirror of FL_UPPER_LEG|base_link)
  *
  * Fixed point (value = integer / 2^frac; chosen per table: the largest frac <= 30 that holds the

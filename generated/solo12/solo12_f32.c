@@ -316,13 +316,13 @@ static const hycol_mlp_f32 solo12_networks[2] = {
 
 /* d = network(signs * q[joints]) - offset. */
 static const hycol_joint_space_pair_f32 solo12_joint_space_pairs[8] = {
-    {/* 32: FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {0, 1, 2}, .signs = {1, 1, 1}, .offset = 0.066609494f},
+    {/* 32: FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {0, 1, 2}, .signs = {1, 1, 1}, .offset = 0.070182845f},
     {/* 33: FL_UPPER_LEG|base_link */ .network = 1, .joint_count = 2, .joints = {0, 1}, .signs = {1, 1}, .offset = 0.008606941f},
     {/* 34: FR_LOWER_LEG|base_link, mirror of FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {3, 4, 5}, .signs = {-1, 1, 1}, .offset = 0.070182845f},
     {/* 35: FR_UPPER_LEG|base_link, mirror of FL_UPPER_LEG|base_link */ .network = 1, .joint_count = 2, .joints = {3, 4}, .signs = {-1, 1}, .offset = 0.008606941f},
-    {/* 36: HL_LOWER_LEG|base_link, mirror of FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {6, 7, 8}, .signs = {1, -1, -1}, .offset = 0.067376584f},
+    {/* 36: HL_LOWER_LEG|base_link, mirror of FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {6, 7, 8}, .signs = {1, -1, -1}, .offset = 0.070182845f},
     {/* 37: HL_UPPER_LEG|base_link, mirror of FL_UPPER_LEG|base_link */ .network = 1, .joint_count = 2, .joints = {6, 7}, .signs = {1, -1}, .offset = 0.008606941f},
-    {/* 38: HR_LOWER_LEG|base_link, mirror of FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {9, 10, 11}, .signs = {-1, -1, -1}, .offset = 0.06963745f},
+    {/* 38: HR_LOWER_LEG|base_link, mirror of FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {9, 10, 11}, .signs = {-1, -1, -1}, .offset = 0.070182845f},
     {/* 39: HR_UPPER_LEG|base_link, mirror of FL_UPPER_LEG|base_link */ .network = 1, .joint_count = 2, .joints = {9, 10}, .signs = {-1, -1}, .offset = 0.008606941f},
 };
 

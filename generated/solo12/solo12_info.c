@@ -19,6 +19,6 @@ const hycol_model_info hycol_solo12_info = {
     .name = "solo12",
     .generator_version = "hycol 0.1.0",
     .content_hash = "5e80d5b5b4156275",
-    .crc32_f32 = 0x502BD7D1u,
-    .crc32_q = 0x0B22F995u,
+    .crc32_f32 = 0xE616A856u,
+    .crc32_q = 0x855A7198u,
 };

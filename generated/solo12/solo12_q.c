@@ -316,13 +316,13 @@ static const hycol_mlp_q solo12_networks[2] = {
 
 /* d = network(signs * q[joints]) - offset; offset Q30 rad. */
 static const hycol_joint_space_pair_q solo12_joint_space_pairs[8] = {
-    {/* 32: FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {0, 1, 2}, .signs = {1, 1, 1}, .offset = 71521401},
+    {/* 32: FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {0, 1, 2}, .signs = {1, 1, 1}, .offset = 75358254},
     {/* 33: FL_UPPER_LEG|base_link */ .network = 1, .joint_count = 2, .joints = {0, 1}, .signs = {1, 1}, .offset = 9241633},
     {/* 34: FR_LOWER_LEG|base_link, mirror of FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {3, 4, 5}, .signs = {-1, 1, 1}, .offset = 75358254},
     {/* 35: FR_UPPER_LEG|base_link, mirror of FL_UPPER_LEG|base_link */ .network = 1, .joint_count = 2, .joints = {3, 4}, .signs = {-1, 1}, .offset = 9241633},
-    {/* 36: HL_LOWER_LEG|base_link, mirror of FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {6, 7, 8}, .signs = {1, -1, -1}, .offset = 72345055},
+    {/* 36: HL_LOWER_LEG|base_link, mirror of FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {6, 7, 8}, .signs = {1, -1, -1}, .offset = 75358254},
     {/* 37: HL_UPPER_LEG|base_link, mirror of FL_UPPER_LEG|base_link */ .network = 1, .joint_count = 2, .joints = {6, 7}, .signs = {1, -1}, .offset = 9241633},
-    {/* 38: HR_LOWER_LEG|base_link, mirror of FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {9, 10, 11}, .signs = {-1, -1, -1}, .offset = 74772637},
+    {/* 38: HR_LOWER_LEG|base_link, mirror of FL_LOWER_LEG|base_link */ .network = 0, .joint_count = 3, .joints = {9, 10, 11}, .signs = {-1, -1, -1}, .offset = 75358254},
     {/* 39: HR_UPPER_LEG|base_link, mirror of FL_UPPER_LEG|base_link */ .network = 1, .joint_count = 2, .joints = {9, 10}, .signs = {-1, -1}, .offset = 9241633},
 };
 

@@ -460,14 +460,20 @@ struct Builder {
     const RobotConfig::Offset policy = offset_policy(source);
     const bool certified = policy == RobotConfig::Offset::Certified;
     p.offset = certified ? o.first : o.second;
-    // A mirror checked on its own samples never takes less than that check
-    // asks for: its meshes are a mirror image only up to modelling detail.
-    if (mirror)
-      if (const auto check = mirror_check(name, source)) {
+    // One network serves the source and its mirrors, so every pair using it
+    // takes the largest offset any of their own checks asks for: the checks'
+    // samples pooled (an empirical offset is an estimate from samples, and
+    // the meshes are mirror images only up to modelling detail).
+    for (const auto& [key, e] : robot.config.joint_space) {
+      if (!e.is_mirror() || canonical_pair(e.source) != source) continue;
+      const std::string mirror_name = canonical_pair(key);
+      if (const auto check = mirror_check(mirror_name, source)) {
         p.offset = std::max(p.offset, certified ? check->offset_certified : check->offset_empirical);
-        mirror_check_files.push_back(check->file);
-        p.mirror_check = check->file;
+        if (mirror_name == name) p.mirror_check = check->file;
+        if (std::find(mirror_check_files.begin(), mirror_check_files.end(), check->file) == mirror_check_files.end())
+          mirror_check_files.push_back(check->file);
       }
+    }
     p.offset_kind = offset_name(policy);
     d.joint_space_pairs.push_back(p);
   }

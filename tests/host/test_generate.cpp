@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -253,8 +254,15 @@ void write_lower_leg_network(const std::string& robot, double lost_pct, double l
 
 TEST(SafetyModel, CapsulePairNamedUnderJointSpaceTakesTheModelThatLosesLess) {
   const std::string robot = copy_hookquad();
+  // The bundled config without its lower-leg entries, then with this test's.
+  std::string yaml, line;
+  std::istringstream committed(hycol::test::read_file(robot + "/robot.yaml"));
+  while (std::getline(committed, line))
+    if (line.find("LOWER_LEG|base_link:") == std::string::npos) yaml += line + "\n";
+  for (const char* leg : {"FL", "FR", "HL", "HR"}) fs::remove(robot + "/models/" + leg + "_LOWER_LEG+base_link.json");
+  hycol::test::write_file(robot + "/robot.yaml", yaml);
   const hycol::SafetyModelDescription before = hycol::describe_safety_model(hycol::load_robot(robot + "/robot.yaml"));
-  std::string yaml = hycol::test::read_file(robot + "/robot.yaml");
+  EXPECT_TRUE(before.model_choices.empty());
   yaml.replace(yaml.find("joint_space:\n"), 13,
                "joint_space:\n  FL_LOWER_LEG|base_link: {offset: empirical}\n"
                "  FR_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [-1, 1, 1]}\n");
@@ -311,7 +319,8 @@ TEST(SafetyModel, CapsulePairNamedUnderJointSpaceTakesTheModelThatLosesLess) {
   EXPECT_NE(d.content_hash, before.content_hash);  // the choice is an input even when the capsules win
 
   // A mirror's own check (`hycol mirror`'s file under the mirror's name)
-  // raises its offset when it asks for more, never lowers it.
+  // raises the offset of every pair on the network when it asks for more,
+  // never lowers it.
   yaml.replace(yaml.find("{offset: certified}"), 19, "{offset: empirical}");
   hycol::test::write_file(robot + "/robot.yaml", yaml);
   auto mirror_offset = [&](double own_empirical, const std::string& mirror_of) {
@@ -322,9 +331,12 @@ TEST(SafetyModel, CapsulePairNamedUnderJointSpaceTakesTheModelThatLosesLess) {
     m["lost_range_pct"] = 0.7;
     hycol::test::write_file(robot + "/models/FR_LOWER_LEG+base_link.json", m.dump(2));
     const hycol::SafetyModelDescription dm = hycol::describe_safety_model(hycol::load_robot(robot + "/robot.yaml"));
-    double offset = -1;
-    for (const auto& p : dm.joint_space_pairs)
+    double offset = -1, source_offset = -2;
+    for (const auto& p : dm.joint_space_pairs) {
       if (p.name == "FR_LOWER_LEG|base_link") offset = p.offset;
+      if (p.name == "FL_LOWER_LEG|base_link") source_offset = p.offset;
+    }
+    EXPECT_EQ(offset, source_offset);  // one network, one offset: the largest any check asks for
     for (const auto& c : dm.model_choices) {
       if (c.pair != "FR_LOWER_LEG|base_link") continue;
       EXPECT_DOUBLE_EQ(c.network_lost_pct, 0.7);  // the larger figure

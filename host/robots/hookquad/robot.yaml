@@ -18,6 +18,10 @@ joint_space:
   FR_LOWER_LEG|FR_UPPER_LEG: {mirror_of: FL_LOWER_LEG|FL_UPPER_LEG, signs: [1]}
   HL_LOWER_LEG|HL_UPPER_LEG: {mirror_of: FL_LOWER_LEG|FL_UPPER_LEG, signs: [-1]}
   HR_LOWER_LEG|HR_UPPER_LEG: {mirror_of: FL_LOWER_LEG|FL_UPPER_LEG, signs: [-1]}
+  FL_LOWER_LEG|base_link: {offset: empirical}
+  FR_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [-1, 1, 1]}
+  HL_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [1, -1, -1]}
+  HR_LOWER_LEG|base_link: {mirror_of: FL_LOWER_LEG|base_link, signs: [-1, -1, -1]}
 # The firmware model (`hycol generate`, docs/generate.md): the trained
 # networks, the safety gains; torque limits are the URDF's effort limits
 # (2.7 N m, the motors' peak).
