@@ -10,7 +10,12 @@ sampling_range:
 # planes, so every shoulder and knee is FL's mirrored (`hycol mirror` checks
 # each on its own samples): through the sagittal plane (FR) HAA turns the
 # other way, through the frontal plane (HL) HFE and KFE do, HR both. Only FL's
-# shoulder and knee are trained (models/).
+# shoulder and knee are trained (models/), and FL's lower leg against the
+# body (3-D, [6,16,8,1]): `hycol generate` takes it over the capsules, which
+# lose ~23 % of the free range each, against its 4.4 %. Its certificate does
+# not converge in 3-D (0.24 rad after 2,000,000 checks), hence `offset:
+# empirical`, the largest of FL's and the mirrors' own checks (models/FR_...,
+# HL_..., HR_LOWER_LEG+base_link.json: `hycol mirror`'s files).
 joint_space:
   FR_UPPER_LEG|base_link: {mirror_of: FL_UPPER_LEG|base_link, signs: [-1, 1]}
   HL_UPPER_LEG|base_link: {mirror_of: FL_UPPER_LEG|base_link, signs: [1, -1]}
