@@ -53,6 +53,8 @@ void print_pair_table(const SafetyModelDescription& d) {
   }
   std::printf("%-28s %-12s %-34s %-12s %-11s %s\n", "pair", "class", "model", "offset", "lost range",
               "false negatives");
+  // Lost range: on the triage's samples (capsules), the model file's test set at the file's own offset
+  // (networks; ">" when the tables' offset is larger, see docs/generate.md).
   for (const SafetyCapsulePair& cp : d.capsule_pairs) {
     const nlohmann::json& p = by_name.at(cp.name);
     char model[64];
@@ -76,6 +78,8 @@ void print_pair_table(const SafetyModelDescription& d) {
     if (jp.mirror_of.empty()) {
       const nlohmann::json m = read_json(net.file);
       lost = percent(m.at(certified ? "lost_range_pct_certified" : "lost_range_pct"));
+      // The tables' offset is larger when a mirror's check asked for more: the file's figure is a lower bound.
+      if (jp.offset > m.at(certified ? "offset_certified" : "offset_empirical").get<double>()) lost = ">" + lost;
       fn = std::to_string(m.at(certified ? "false_negatives_certified" : "false_negatives").get<long>()) + " of " +
            std::to_string(m.at("test_size").get<long>()) + " tests";
     } else {
@@ -88,6 +92,8 @@ void print_pair_table(const SafetyModelDescription& d) {
       } else {  // its own check: the figures at its own offset (the tables' when it is the larger)
         const nlohmann::json m = read_json(jp.mirror_check);
         lost = percent(m.at(certified ? "lost_range_pct_certified" : "lost_range_pct"));
+      // The tables' offset is larger when a mirror's check asked for more: the file's figure is a lower bound.
+      if (jp.offset > m.at(certified ? "offset_certified" : "offset_empirical").get<double>()) lost = ">" + lost;
         fn = std::to_string(m.at(certified ? "false_negatives_certified" : "false_negatives").get<long>()) + " of " +
              std::to_string(m.at("test_size").get<long>()) + " own tests";
       }
