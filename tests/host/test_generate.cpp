@@ -136,9 +136,25 @@ TEST(SafetyModel, HookquadMirrorsShareTheTrainedNetworks) {
   const hycol::SafetyModelDescription d = hycol::describe_safety_model(robot);
   EXPECT_EQ(d.joint_names.size(), 12u);
   EXPECT_EQ(d.frames.size(), 12u);  // the HAA outputs (no geometry) are frames too
-  EXPECT_EQ(d.capsule_pairs.size(), 28u);
-  ASSERT_EQ(d.networks.size(), 2u);
-  ASSERT_EQ(d.joint_space_pairs.size(), 8u);
+  // 28 capsule pairs from the triage, of which the four lower legs against
+  // the body are taken by FL's 3-D network and its mirrors (it loses less).
+  EXPECT_EQ(d.capsule_pairs.size(), 24u);
+  ASSERT_EQ(d.networks.size(), 3u);
+  ASSERT_EQ(d.joint_space_pairs.size(), 12u);
+  ASSERT_EQ(d.model_choices.size(), 4u);
+  for (const auto& c : d.model_choices) {
+    EXPECT_TRUE(c.joint_space) << c.pair;
+    EXPECT_EQ(c.network_pair, "FL_LOWER_LEG|base_link");
+    EXPECT_EQ(c.offset_kind, "empirical");
+    EXPECT_LT(c.network_lost_pct, c.capsule_lost_pct) << c.pair;
+  }
+  double lower_leg_offset = -1;
+  for (const auto& p : d.joint_space_pairs) {
+    if (p.name.find("LOWER_LEG|base_link") == std::string::npos) continue;
+    if (lower_leg_offset < 0) lower_leg_offset = p.offset;
+    EXPECT_EQ(p.offset, lower_leg_offset) << p.name;  // one network, one offset
+    EXPECT_EQ(p.mirror_check.empty(), p.mirror_of.empty()) << p.name;  // every mirror's own check is committed
+  }
   for (const auto& p : d.joint_space_pairs) {
     const hycol::SafetyNetwork& n = d.networks[static_cast<std::size_t>(p.network)];
     EXPECT_EQ(p.mirror_of.empty() ? p.name : p.mirror_of, n.pair) << p.name;
