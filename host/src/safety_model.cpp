@@ -479,7 +479,8 @@ struct Builder {
   }
 
   // A capsule pair the config names under joint_space: its network's lost
-  // range (the model file's, at the pair's offset) against the capsules'.
+  // range (the largest of the model file's and its mirrors' checks', at the
+  // pair's offset policy) against the capsules'.
   SafetyModelChoice choose(const std::string& name, const json& pair) {
     const RobotConfig::JointSpaceEntry* entry = joint_space_entry(name);
     SafetyModelChoice c;
@@ -504,11 +505,15 @@ struct Builder {
     } catch (const json::exception& e) {
       throw InputError(file + ": " + field + ": " + e.what());
     }
-    if (entry->is_mirror())
-      if (const auto check = mirror_check(name, c.network_pair))
+    // Every pair on the network takes the pooled offset (build_joint_space_pair):
+    // the largest of the checks' figures stands for each of them.
+    for (const auto& [key, e] : robot.config.joint_space) {
+      if (!e.is_mirror() || canonical_pair(e.source) != c.network_pair) continue;
+      if (const auto check = mirror_check(canonical_pair(key), c.network_pair))
         c.network_lost_pct = std::max(c.network_lost_pct, policy == RobotConfig::Offset::Certified
                                                               ? check->lost_certified_pct
                                                               : check->lost_pct);
+    }
     try {
       c.capsule_lost_pct = 100.0 * pair.at("capsule_false_positive_rate").get<double>();
     } catch (const json::exception& e) {

@@ -353,10 +353,7 @@ TEST(SafetyModel, CapsulePairNamedUnderJointSpaceTakesTheModelThatLosesLess) {
       if (p.name == "FL_LOWER_LEG|base_link") source_offset = p.offset;
     }
     EXPECT_EQ(offset, source_offset);  // one network, one offset: the largest any check asks for
-    for (const auto& c : dm.model_choices) {
-      if (c.pair != "FR_LOWER_LEG|base_link") continue;
-      EXPECT_DOUBLE_EQ(c.network_lost_pct, 0.7);  // the larger figure
-    }
+    for (const auto& c : dm.model_choices) EXPECT_DOUBLE_EQ(c.network_lost_pct, 0.7) << c.pair;  // the largest figure, for every pair on the network
     return offset;
   };
   EXPECT_DOUBLE_EQ(mirror_offset(0.125, "FL_LOWER_LEG|base_link"), 0.125);
