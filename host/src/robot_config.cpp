@@ -107,6 +107,14 @@ class Reader {
     return v;
   }
 
+  // certified | empirical
+  RobotConfig::Offset offset_kind(const YAML::Node& node, const std::string& key) const {
+    const std::string kind = string(node, key);
+    if (kind == "certified") return RobotConfig::Offset::Certified;
+    if (kind != "empirical") fail(node, key, "expected certified or empirical, got '" + kind + "'");
+    return RobotConfig::Offset::Empirical;
+  }
+
   // {d0: x, ke: x, kv: x[, offset: certified|empirical]}, every key optional.
   void gains(const YAML::Node& node, const std::string& key, RobotConfig::SafetyGains& g,
              RobotConfig::Offset* offset) const {
@@ -116,12 +124,7 @@ class Reader {
     if (node["d0"]) g.d0 = positive(node["d0"], key + ".d0");
     if (node["ke"]) g.ke = positive(node["ke"], key + ".ke");
     if (node["kv"]) g.kv = positive(node["kv"], key + ".kv");
-    if (offset && node["offset"]) {
-      const std::string kind = string(node["offset"], key + ".offset");
-      if (kind == "certified") *offset = RobotConfig::Offset::Certified;
-      else if (kind == "empirical") *offset = RobotConfig::Offset::Empirical;
-      else fail(node["offset"], key + ".offset", "expected certified or empirical, got '" + kind + "'");
-    }
+    if (offset && node["offset"]) *offset = offset_kind(node["offset"], key + ".offset");
   }
 
   // safety: {capsule: {...}, joint_space: {...}, torque_limit: x | {default: x, JOINT: x}}
@@ -280,10 +283,7 @@ RobotConfig load_robot_config(const std::string& path) {
         }
         if (const YAML::Node o = kv.second["offset"]) {
           if (m.is_mirror()) r.fail(o, where + ".offset", "a mirror takes its source's offset; set it on " + m.source);
-          const std::string kind = r.string(o, where + ".offset");
-          if (kind == "certified") m.offset = RobotConfig::Offset::Certified;
-          else if (kind == "empirical") m.offset = RobotConfig::Offset::Empirical;
-          else r.fail(o, where + ".offset", "expected certified or empirical, got '" + kind + "'");
+          m.offset = r.offset_kind(o, where + ".offset");
         }
         m.line = r.line(kv.first);
         config.joint_space[pair] = m;

@@ -121,42 +121,58 @@ struct Builder {
     return o == RobotConfig::Offset::Certified ? "certified" : "empirical";
   }
 
-  // A mirror's own check (`hycol mirror`'s model file, copied to the models
-  // folder under the mirror's name): its offsets and lost range on its own
-  // samples. Empty when there is none.
+  // The mirrors' own checks of a trained pair's network (`hycol mirror`'s
+  // model files, copied to the models folder under each mirror's name): their
+  // offsets and lost ranges on their own samples, in config order; read once.
   struct MirrorCheck {
-    std::string file;
+    std::string pair, file;
     double offset_certified = 0, offset_empirical = 0, lost_pct = 0, lost_certified_pct = 0;
   };
-  std::optional<MirrorCheck> mirror_check(const std::string& name, const std::string& source) const {
-    const std::string file = model_file(name);
-    std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) return std::nullopt;
-    MirrorCheck m;
-    m.file = file;
-    std::string field = "pair";
-    try {
-      const json j = read_json(file);
-      if (j.at("pair").get<std::string>() != name)
-        throw InputError(file + ": pair: holds " + j.at("pair").get<std::string>() + ", not " + name);
-      field = "mirror_of";
-      if (!j.contains("mirror_of") || canonical_pair(j.at("mirror_of").get<std::string>()) != source)
-        throw InputError(file + ": mirror_of: " + name + " mirrors " + source +
-                         " in the config; this file is not `hycol mirror`'s check of it");
-      for (auto [key, value] : {std::pair<const char*, double*>{"offset_certified", &m.offset_certified},
+  std::map<std::string, std::vector<MirrorCheck>> checks_by_source;
+  const std::vector<MirrorCheck>& mirror_checks(const std::string& source) {
+    const auto found = checks_by_source.find(source);
+    if (found != checks_by_source.end()) return found->second;
+    std::vector<MirrorCheck> checks;
+    for (const auto& [key, e] : robot.config.joint_space) {
+      if (!e.is_mirror() || canonical_pair(e.source) != source) continue;
+      MirrorCheck m;
+      m.pair = canonical_pair(key);
+      m.file = model_file(m.pair);
+      std::error_code ec;
+      if (!fs::is_regular_file(m.file, ec)) continue;
+      std::string field = "pair";
+      try {
+        const json j = read_json(m.file);
+        if (j.at("pair").get<std::string>() != m.pair)
+          throw InputError(m.file + ": pair: holds " + j.at("pair").get<std::string>() + ", not " + m.pair);
+        field = "mirror_of";
+        if (!j.contains("mirror_of") || canonical_pair(j.at("mirror_of").get<std::string>()) != source)
+          throw InputError(m.file + ": mirror_of: " + m.pair + " mirrors " + source +
+                           " in the config; this file is not `hycol mirror`'s check of it");
+        for (auto [k, value] : {std::pair<const char*, double*>{"offset_certified", &m.offset_certified},
                                 {"offset_empirical", &m.offset_empirical},
                                 {"lost_range_pct", &m.lost_pct},
                                 {"lost_range_pct_certified", &m.lost_certified_pct}}) {
-        field = key;
-        *value = j.at(key).get<double>();
-        if (!std::isfinite(*value) || *value < 0) throw InputError(file + ": " + key + ": not a finite value >= 0");
+          field = k;
+          *value = j.at(k).get<double>();
+          if (!std::isfinite(*value) || *value < 0) throw InputError(m.file + ": " + k + ": not a finite value >= 0");
+        }
+      } catch (const json::exception& ex) {
+        throw InputError(m.file + ": " + field + ": " + ex.what());
       }
-    } catch (const json::exception& e) {
-      throw InputError(file + ": " + field + ": " + e.what());
+      checks.push_back(m);
     }
-    return m;
+    return checks_by_source[source] = std::move(checks);
   }
-  std::vector<std::string> mirror_check_files;
+
+  // How to make a trained pair's missing model file.
+  std::string train_hint(const std::string& source, std::size_t joints) const {
+    const std::string spec = suggested_spec(joints);
+    std::string tag = "mlp-" + spec;
+    std::replace(tag.begin(), tag.end(), ',', '-');
+    return "make it with `hycol train " + d.config_path + " --pair '" + source + "' --model " + spec +
+           " -o DIR` and copy DIR/" + tag + ".json to this file";
+  }
 
   std::string model_file(const std::string& source) const {
     return (fs::path(models_dir) / model_file_name(source)).string();
@@ -355,15 +371,10 @@ struct Builder {
     const std::string file = model_file(source);
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {
-      const std::string spec = suggested_spec(joints.size());
-      std::string tag = "mlp-" + spec;
-      std::replace(tag.begin(), tag.end(), ',', '-');
       bool is_source = false;
       for (const auto& [key, m] : robot.config.joint_space)
         is_source = is_source || (m.is_mirror() && canonical_pair(m.source) == source);
-      throw InputError(file + ": missing: the trained network of " + source + " (make it with `hycol train " +
-                       d.config_path + " --pair '" + source + "' --model " + spec + " -o DIR` and copy DIR/" + tag +
-                       ".json to this file" +
+      throw InputError(file + ": missing: the trained network of " + source + " (" + train_hint(source, joints.size()) +
                        (is_source ? "" : ", or declare the pair a joint_space mirror_of another in " + d.config_path) + ")");
     }
     const json j = read_json(file);
@@ -464,15 +475,9 @@ struct Builder {
     // takes the largest offset any of their own checks asks for: the checks'
     // samples pooled (an empirical offset is an estimate from samples, and
     // the meshes are mirror images only up to modelling detail).
-    for (const auto& [key, e] : robot.config.joint_space) {
-      if (!e.is_mirror() || canonical_pair(e.source) != source) continue;
-      const std::string mirror_name = canonical_pair(key);
-      if (const auto check = mirror_check(mirror_name, source)) {
-        p.offset = std::max(p.offset, certified ? check->offset_certified : check->offset_empirical);
-        if (mirror_name == name) p.mirror_check = check->file;
-        if (std::find(mirror_check_files.begin(), mirror_check_files.end(), check->file) == mirror_check_files.end())
-          mirror_check_files.push_back(check->file);
-      }
+    for (const MirrorCheck& check : mirror_checks(source)) {
+      p.offset = std::max(p.offset, certified ? check.offset_certified : check.offset_empirical);
+      if (check.pair == name) p.mirror_check = check.file;
     }
     p.offset_kind = offset_name(policy);
     d.joint_space_pairs.push_back(p);
@@ -490,15 +495,11 @@ struct Builder {
     c.offset_kind = offset_name(policy);
     const std::string file = model_file(c.network_pair);
     std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) {
-      const std::string spec = suggested_spec(pair_joints(c.network_pair, [&](const std::string& m) { stale(m); }).size());
-      std::string tag = "mlp-" + spec;
-      std::replace(tag.begin(), tag.end(), ',', '-');
+    if (!fs::is_regular_file(file, ec))
       throw InputError(file + ": missing: the trained network of " + c.network_pair + ", which " + d.config_path +
-                       " names under joint_space (make it with `hycol train " + d.config_path + " --pair '" +
-                       c.network_pair + "' --model " + spec + " -o DIR` and copy DIR/" + tag +
-                       ".json to this file, or remove the entry to keep the triage's capsules)");
-    }
+                       " names under joint_space (" +
+                       train_hint(c.network_pair, pair_joints(c.network_pair, [&](const std::string& m) { stale(m); }).size()) +
+                       ", or remove the entry to keep the triage's capsules)");
     const char* field = policy == RobotConfig::Offset::Certified ? "lost_range_pct_certified" : "lost_range_pct";
     try {
       c.network_lost_pct = read_json(file).at(field).get<double>();
@@ -507,13 +508,10 @@ struct Builder {
     }
     // Every pair on the network takes the pooled offset (build_joint_space_pair):
     // the largest of the checks' figures stands for each of them.
-    for (const auto& [key, e] : robot.config.joint_space) {
-      if (!e.is_mirror() || canonical_pair(e.source) != c.network_pair) continue;
-      if (const auto check = mirror_check(canonical_pair(key), c.network_pair))
-        c.network_lost_pct = std::max(c.network_lost_pct, policy == RobotConfig::Offset::Certified
-                                                              ? check->lost_certified_pct
-                                                              : check->lost_pct);
-    }
+    for (const MirrorCheck& check : mirror_checks(c.network_pair))
+      c.network_lost_pct = std::max(c.network_lost_pct, policy == RobotConfig::Offset::Certified
+                                                            ? check.lost_certified_pct
+                                                            : check.lost_pct);
     try {
       c.capsule_lost_pct = 100.0 * pair.at("capsule_false_positive_rate").get<double>();
     } catch (const json::exception& e) {
@@ -576,8 +574,10 @@ struct Builder {
     d.inputs.push_back({"pairs.json", d.pairs_path, ""});
     for (const SafetyNetwork& n : d.networks)
       d.inputs.push_back({"models/" + fs::path(n.file).filename().generic_string(), n.file, model_file_content(n.file)});
-    for (const std::string& f : mirror_check_files)
-      d.inputs.push_back({"models/" + fs::path(f).filename().generic_string(), f, model_file_content(f)});
+    // The mirrors' checks that set a network's offset, after the networks.
+    for (const SafetyNetwork& n : d.networks)
+      for (const MirrorCheck& c : mirror_checks(n.pair))
+        d.inputs.push_back({"models/" + fs::path(c.file).filename().generic_string(), c.file, model_file_content(c.file)});
     // The per-pair choices between capsules and a network: the figures they
     // were made on (a network file that lost, and so is not among the
     // networks, still decided the tables).

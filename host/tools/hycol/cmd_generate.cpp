@@ -75,13 +75,17 @@ void print_pair_table(const SafetyModelDescription& d) {
     std::string lost = "", fn = "";
     const bool certified = jp.offset_kind == "certified";
     if (jp.offset_kind != d.offset_kind) std::snprintf(offset, sizeof offset, "%.4g rad (%s)", jp.offset, jp.offset_kind.c_str());
-    if (jp.mirror_of.empty()) {
-      const nlohmann::json m = read_json(net.file);
+    // A model file's figures at its own offset; ">" when the tables' is
+    // larger (a mirror's check asked for more): the figure is a lower bound.
+    auto figures = [&](const std::string& file, const char* tests) {
+      const nlohmann::json m = read_json(file);
       lost = percent(m.at(certified ? "lost_range_pct_certified" : "lost_range_pct"));
-      // The tables' offset is larger when a mirror's check asked for more: the file's figure is a lower bound.
       if (jp.offset > m.at(certified ? "offset_certified" : "offset_empirical").get<double>()) lost = ">" + lost;
       fn = std::to_string(m.at(certified ? "false_negatives_certified" : "false_negatives").get<long>()) + " of " +
-           std::to_string(m.at("test_size").get<long>()) + " tests";
+           std::to_string(m.at("test_size").get<long>()) + tests;
+    };
+    if (jp.mirror_of.empty()) {
+      figures(net.file, " tests");
     } else {
       std::string signs;
       for (const int s : jp.signs) signs += s > 0 ? "+" : "-";
@@ -89,13 +93,8 @@ void print_pair_table(const SafetyModelDescription& d) {
       if (jp.mirror_check.empty()) {
         lost = "as source";
         fn = "mirror: checked by hycol mirror";
-      } else {  // its own check: the figures at its own offset (the tables' when it is the larger)
-        const nlohmann::json m = read_json(jp.mirror_check);
-        lost = percent(m.at(certified ? "lost_range_pct_certified" : "lost_range_pct"));
-      // The tables' offset is larger when a mirror's check asked for more: the file's figure is a lower bound.
-      if (jp.offset > m.at(certified ? "offset_certified" : "offset_empirical").get<double>()) lost = ">" + lost;
-        fn = std::to_string(m.at(certified ? "false_negatives_certified" : "false_negatives").get<long>()) + " of " +
-             std::to_string(m.at("test_size").get<long>()) + " own tests";
+      } else {
+        figures(jp.mirror_check, " own tests");
       }
     }
     std::printf("%-28s %-12s %-34s %-12s %-11s %s\n", jp.name.c_str(), "joint_space", model.c_str(), offset,
