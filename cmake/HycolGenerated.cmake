@@ -31,6 +31,9 @@ function(hycol_generated_model name dir)
   set_target_properties(hycol_model_${name} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   # The firmware's flags (firmware/CMakeLists.txt).
   target_compile_options(hycol_model_${name} PRIVATE -pedantic -Wall -Wextra -Wconversion -Wdouble-promotion -Werror)
+  # The float tables' network layers contract and round as the library's
+  # generic loops do (firmware/CMakeLists.txt), so that they give equal bits.
+  target_compile_options(hycol_model_${name} PRIVATE -ffp-contract=fast -fno-math-errno)
   # The gateway's configuration, when the robot config has a can: section:
   # hycol_gateway_<NAME> (hycol_gateway_<NAME>.h, <NAME>_gateway.c), with the
   # firmware loop library hycol_fw_loop.

@@ -12,17 +12,8 @@ uint32_t hycol_mlp_parameter_count(const hycol_mlp_f32* net) {
   return net == 0 ? 0u : hycol_mlp_shape_parameter_count(net->layer_count, net->sizes);
 }
 
-int32_t hycol_mlp_f32_forward(const hycol_mlp_f32* net, const float* q, hycol_mlp_f32_scratch* scratch,
-                              float* distance) {
-  if (net == 0 || q == 0 || scratch == 0 || distance == 0 || net->parameters == 0) return HYCOL_MLP_ERROR_ARGUMENT;
-  if (!shape_ok(net)) return HYCOL_MLP_ERROR_SHAPE;
-  const uint16_t n = (uint16_t)(net->sizes[0] / 2u);
-  for (uint16_t i = 0; i < n; ++i)
-    if (!(q[i] >= -HYCOL_MLP_MAX_ANGLE && q[i] <= HYCOL_MLP_MAX_ANGLE)) return HYCOL_MLP_ERROR_INPUT;
-
-  /* Every layer's output is kept for the backward pass. */
-  float(*act)[HYCOL_MLP_MAX_WIDTH] = scratch->activation;
-  for (uint16_t i = 0; i < n; ++i) hycol_sincosf(q[i], &act[0][n + i], &act[0][i]);
+/* The generic loops: any valid shape. */
+static void forward_layers(const hycol_mlp_f32* net, float (*act)[HYCOL_MLP_MAX_WIDTH]) {
   const uint8_t weight_layers = (uint8_t)(net->layer_count - 1u);
   const float* p = net->parameters;
   for (uint8_t l = 0; l < weight_layers; ++l) {
@@ -39,17 +30,36 @@ int32_t hycol_mlp_f32_forward(const hycol_mlp_f32* net, const float* q, hycol_ml
     }
     p = b + out;
   }
+}
+
+int32_t hycol_mlp_f32_forward(const hycol_mlp_f32* net, const float* q, hycol_mlp_f32_scratch* scratch,
+                              float* distance) {
+  if (net == 0 || q == 0 || scratch == 0 || distance == 0 || net->parameters == 0) return HYCOL_MLP_ERROR_ARGUMENT;
+  if (!shape_ok(net)) return HYCOL_MLP_ERROR_SHAPE;
+  const uint16_t n = (uint16_t)(net->sizes[0] / 2u);
+  for (uint16_t i = 0; i < n; ++i)
+    if (!(q[i] >= -HYCOL_MLP_MAX_ANGLE && q[i] <= HYCOL_MLP_MAX_ANGLE)) return HYCOL_MLP_ERROR_INPUT;
+
+  /* Every layer's output is kept for the backward pass. */
+  float(*act)[HYCOL_MLP_MAX_WIDTH] = scratch->activation;
+  for (uint16_t i = 0; i < n; ++i) hycol_sincosf(q[i], &act[0][n + i], &act[0][i]);
+  const uint8_t weight_layers = (uint8_t)(net->layer_count - 1u);
+  if (net->forward_layers != 0) {
+    net->forward_layers(net->parameters, act);
+  } else {
+    forward_layers(net, act);
+  }
   const float y = act[weight_layers][0];
   if (!isfinite(y)) return HYCOL_MLP_ERROR_NUMERIC;
   *distance = y;
   return HYCOL_MLP_OK;
 }
 
-int32_t hycol_mlp_f32_gradient(const hycol_mlp_f32* net, const hycol_mlp_f32_scratch* scratch, float* gradient) {
-  if (net == 0 || scratch == 0 || gradient == 0 || net->parameters == 0) return HYCOL_MLP_ERROR_ARGUMENT;
-  if (!shape_ok(net)) return HYCOL_MLP_ERROR_SHAPE;
-  const uint16_t n = (uint16_t)(net->sizes[0] / 2u);
-  const float(*act)[HYCOL_MLP_MAX_WIDTH] = scratch->activation;
+/* The generic loops: delta_l = W_l^T delta_{l+1}, times tanh' = 1 - a²
+ * below the output, accumulated row by row (contiguous weights); the
+ * features' gradient into feature_gradient. */
+static void backward_layers(const hycol_mlp_f32* net, const float (*act)[HYCOL_MLP_MAX_WIDTH],
+                            float* feature_gradient) {
   const uint8_t weight_layers = (uint8_t)(net->layer_count - 1u);
   const float* weights[HYCOL_MLP_MAX_LAYERS];
   const float* p = net->parameters;
@@ -57,8 +67,6 @@ int32_t hycol_mlp_f32_gradient(const hycol_mlp_f32* net, const hycol_mlp_f32_scr
     weights[l] = p;
     p += (uint32_t)net->sizes[l] * net->sizes[l + 1u] + net->sizes[l + 1u];
   }
-  /* delta_l = W_l^T delta_{l+1}, times tanh' = 1 - a² below the output;
-   * accumulated row by row (contiguous weights). */
   float delta[HYCOL_MLP_MAX_WIDTH], next[HYCOL_MLP_MAX_WIDTH];
   delta[0] = 1.0f;
   for (uint8_t l = weight_layers; l-- > 0u;) {
@@ -73,8 +81,21 @@ int32_t hycol_mlp_f32_gradient(const hycol_mlp_f32* net, const hycol_mlp_f32_scr
       const float* a_l = act[l];
       for (uint32_t i = 0; i < in; ++i) delta[i] = next[i] * (1.0f - a_l[i] * a_l[i]);
     } else {
-      for (uint32_t i = 0; i < in; ++i) delta[i] = next[i];
+      for (uint32_t i = 0; i < in; ++i) feature_gradient[i] = next[i];
     }
+  }
+}
+
+int32_t hycol_mlp_f32_gradient(const hycol_mlp_f32* net, const hycol_mlp_f32_scratch* scratch, float* gradient) {
+  if (net == 0 || scratch == 0 || gradient == 0 || net->parameters == 0) return HYCOL_MLP_ERROR_ARGUMENT;
+  if (!shape_ok(net)) return HYCOL_MLP_ERROR_SHAPE;
+  const uint16_t n = (uint16_t)(net->sizes[0] / 2u);
+  const float(*act)[HYCOL_MLP_MAX_WIDTH] = scratch->activation;
+  float delta[2u * HYCOL_MLP_MAX_JOINTS]; /* ∂d̂/∂[cos q, sin q] */
+  if (net->backward_layers != 0) {
+    net->backward_layers(net->parameters, act, delta);
+  } else {
+    backward_layers(net, act, delta);
   }
   float g[HYCOL_MLP_MAX_JOINTS];
   for (uint16_t i = 0; i < n; ++i) {

@@ -11,6 +11,7 @@
 #include "hycol/c_tables.hpp"
 #include "hycol/c_text.hpp"
 #include "hycol/gateway_c_writer.hpp"
+#include "hycol/mlp_c_writer.hpp"
 #include "hycol/error.hpp"
 #include "hycol/safety_model.hpp"
 
@@ -221,7 +222,9 @@ std::string tables_file(const SafetyModelDescription& d, const Names& n, const M
   const std::string suffix = fixed ? "q" : "f32";
   const std::string p = d.name + "_";  // static symbol prefix
   std::ostringstream o;
-  o << banner(d, fixed ? "Fixed-point tables" : "Float tables") << "#include \"" << n.header << "\"\n\n";
+  o << banner(d, fixed ? "Fixed-point tables" : "Float tables") << "#include \"" << n.header << "\"\n";
+  if (!fixed && !t.networks.empty()) o << "#include \"hycol/fast_math_f32.h\"\n";
+  o << "\n";
 
   o << "static const char* const " << p << "joint_names[" << t.joint_names.size() << "] = {\n";
   for (const auto& s : t.joint_names) o << "    " << c_string(s) << ",\n";
@@ -293,13 +296,24 @@ std::string tables_file(const SafetyModelDescription& d, const Names& n, const M
     }
     o << "};\n\n";
   }
+  if (!fixed) {  // the layers of each shape once, shared by its networks
+    std::vector<std::vector<std::uint16_t>> shapes;
+    for (const auto& net : t.networks)
+      if (std::find(shapes.begin(), shapes.end(), net.sizes) == shapes.end()) shapes.push_back(net.sizes);
+    for (const auto& sizes : shapes) o << mlp_f32_layers_c(p, sizes);
+  }
   if (!t.networks.empty()) {
     o << "static const hycol_mlp_" << suffix << " " << p << "networks[" << t.networks.size() << "] = {\n";
     for (std::size_t i = 0; i < t.networks.size(); ++i) {
       const auto& net = t.networks[i];
       o << "    {.layer_count = " << net.sizes.size() << ", .sizes = " << int_list(net.sizes);
       if (fixed) o << ", .weight_frac = " << int_list(net.weight_frac) << ", .bias_frac = " << int_list(net.bias_frac);
-      o << ", .parameters = " << p << "network" << i << "_parameters},\n";
+      o << ", .parameters = " << p << "network" << i << "_parameters";
+      if (!fixed) {
+        const std::string layers = mlp_f32_layers_name(p, net.sizes);
+        o << ",\n     .forward_layers = " << layers << ", .backward_layers = " << layers << "_backward";
+      }
+      o << "},\n";
     }
     o << "};\n\n";
   }

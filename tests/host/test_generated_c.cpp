@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <vector>
 
 #include "hycol/c_tables.hpp"
@@ -169,6 +170,40 @@ TEST(GeneratedC, FirmwareChecksTheFixedPointTables) {
     hycol_model_q flipped = *g.q;
     flipped.networks = networks.data();
     EXPECT_EQ(hycol_model_q_check(&flipped), HYCOL_ERROR_CHECKSUM);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// The float tables' written-out layers (forward_layers, backward_layers)
+// against the library's generic loops on the same network: equal bits, value
+// and gradient, over the joints' whole turn and beyond.
+TEST(GeneratedC, WrittenOutLayersGiveTheGenericLoopsBits) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> angle(-7.0f, 7.0f);
+  for (const auto& g : kModels) {
+    SCOPED_TRACE(g.name);
+    ASSERT_GT(g.f32->network_count, 0u);
+    for (unsigned i = 0; i < g.f32->network_count; ++i) {
+      const hycol_mlp_f32& written = g.f32->networks[i];
+      ASSERT_NE(written.forward_layers, nullptr) << "network " << i;
+      ASSERT_NE(written.backward_layers, nullptr) << "network " << i;
+      hycol_mlp_f32 generic = written;
+      generic.forward_layers = nullptr;
+      generic.backward_layers = nullptr;
+      const unsigned joints = written.sizes[0] / 2u;
+      for (int sample = 0; sample < 20000; ++sample) {
+        float q[HYCOL_MLP_MAX_JOINTS] = {};
+        for (unsigned k = 0; k < joints; ++k) q[k] = angle(rng);
+        float d_written = 0, d_generic = 0, g_written[HYCOL_MLP_MAX_JOINTS] = {}, g_generic[HYCOL_MLP_MAX_JOINTS] = {};
+        ASSERT_EQ(hycol_mlp_f32_evaluate(&written, q, &d_written, g_written), HYCOL_MLP_OK);
+        ASSERT_EQ(hycol_mlp_f32_evaluate(&generic, q, &d_generic, g_generic), HYCOL_MLP_OK);
+        ASSERT_EQ(std::memcmp(&d_written, &d_generic, sizeof d_written), 0) << "network " << i << " sample " << sample;
+        ASSERT_EQ(std::memcmp(g_written, g_generic, sizeof g_written), 0) << "network " << i << " sample " << sample;
+      }
+    }
   }
 }
 

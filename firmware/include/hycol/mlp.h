@@ -33,10 +33,25 @@ enum {
 
 #define HYCOL_MLP_MAX_ANGLE 1000.0f /* rad: beyond this float cos/sin lose their meaning */
 
+/* A network's dense layers written out for its shape (`hycol generate`
+ * writes one per shape into the float tables: the widths as constants, the
+ * layer's inputs in registers, ~2 instructions a multiply-add instead of the
+ * generic loop's 5). Both compute what the generic loops compute, in the
+ * same order (tests/host/test_generated_c.cpp asserts equal bits):
+ *   forward:  activation[1..] from the features in activation[0];
+ *   backward: ∂d̂/∂features (sizes[0] values) from those activations. */
+typedef void (*hycol_mlp_f32_forward_layers)(const float* parameters, float (*activation)[HYCOL_MLP_MAX_WIDTH]);
+typedef void (*hycol_mlp_f32_backward_layers)(const float* parameters,
+                                              const float (*activation)[HYCOL_MLP_MAX_WIDTH],
+                                              float* feature_gradient);
+
 typedef struct {
   uint8_t layer_count;                 /* entries of sizes[], 2..HYCOL_MLP_MAX_LAYERS */
   uint16_t sizes[HYCOL_MLP_MAX_LAYERS];
   const float* parameters;             /* hycol_mlp_parameter_count(sizes) values */
+  /* Written out for exactly these sizes, or null for the generic loops. */
+  hycol_mlp_f32_forward_layers forward_layers;
+  hycol_mlp_f32_backward_layers backward_layers;
 } hycol_mlp_f32;
 
 /* Parameters a shape needs, or 0 when the shape is invalid. */
