@@ -32,6 +32,20 @@ static void forward_layers(const hycol_mlp_f32* net, float (*act)[HYCOL_MLP_MAX_
   }
 }
 
+/* The layers from the features in scratch->activation[0]. */
+static int32_t forward_from_features(const hycol_mlp_f32* net, hycol_mlp_f32_scratch* scratch, float* distance) {
+  float(*act)[HYCOL_MLP_MAX_WIDTH] = scratch->activation;
+  if (net->forward_layers != 0) {
+    net->forward_layers(net->parameters, act);
+  } else {
+    forward_layers(net, act);
+  }
+  const float y = act[net->layer_count - 1u][0];
+  if (!isfinite(y)) return HYCOL_MLP_ERROR_NUMERIC;
+  *distance = y;
+  return HYCOL_MLP_OK;
+}
+
 int32_t hycol_mlp_f32_forward(const hycol_mlp_f32* net, const float* q, hycol_mlp_f32_scratch* scratch,
                               float* distance) {
   if (net == 0 || q == 0 || scratch == 0 || distance == 0 || net->parameters == 0) return HYCOL_MLP_ERROR_ARGUMENT;
@@ -39,20 +53,22 @@ int32_t hycol_mlp_f32_forward(const hycol_mlp_f32* net, const float* q, hycol_ml
   const uint16_t n = (uint16_t)(net->sizes[0] / 2u);
   for (uint16_t i = 0; i < n; ++i)
     if (!(q[i] >= -HYCOL_MLP_MAX_ANGLE && q[i] <= HYCOL_MLP_MAX_ANGLE)) return HYCOL_MLP_ERROR_INPUT;
-
   /* Every layer's output is kept for the backward pass. */
-  float(*act)[HYCOL_MLP_MAX_WIDTH] = scratch->activation;
-  for (uint16_t i = 0; i < n; ++i) hycol_sincosf(q[i], &act[0][n + i], &act[0][i]);
-  const uint8_t weight_layers = (uint8_t)(net->layer_count - 1u);
-  if (net->forward_layers != 0) {
-    net->forward_layers(net->parameters, act);
-  } else {
-    forward_layers(net, act);
+  float* features = scratch->activation[0];
+  for (uint16_t i = 0; i < n; ++i) hycol_sincosf(q[i], &features[n + i], &features[i]);
+  return forward_from_features(net, scratch, distance);
+}
+
+int32_t hycol_mlp_f32_forward_features(const hycol_mlp_f32* net, const float* features, hycol_mlp_f32_scratch* scratch,
+                                       float* distance) {
+  if (net == 0 || features == 0 || scratch == 0 || distance == 0 || net->parameters == 0)
+    return HYCOL_MLP_ERROR_ARGUMENT;
+  if (!shape_ok(net)) return HYCOL_MLP_ERROR_SHAPE;
+  for (uint16_t i = 0; i < net->sizes[0]; ++i) {
+    if (!(features[i] >= -HYCOL_MLP_MAX_FEATURE && features[i] <= HYCOL_MLP_MAX_FEATURE)) return HYCOL_MLP_ERROR_INPUT;
+    scratch->activation[0][i] = features[i];
   }
-  const float y = act[weight_layers][0];
-  if (!isfinite(y)) return HYCOL_MLP_ERROR_NUMERIC;
-  *distance = y;
-  return HYCOL_MLP_OK;
+  return forward_from_features(net, scratch, distance);
 }
 
 /* The generic loops: delta_l = W_l^T delta_{l+1}, times tanh' = 1 - a²

@@ -168,11 +168,12 @@ static void transform(const float* r, const float* p, const float* v, float* out
   for (uint32_t i = 0; i < 3u; ++i) out[i] = r[3u * i] * v[0] + r[3u * i + 1u] * v[1] + r[3u * i + 2u] * v[2] + p[i];
 }
 
+/* Each joint's sine and cosine once: FK and the networks' features share them. */
 static void forward_kinematics(const hycol_model_f32* m, hycol_data_f32* d, const float* q) {
+  for (uint32_t j = 0; j < m->joint_count; ++j) hycol_sincosf(q[j], &d->joint_sin[j], &d->joint_cos[j]);
   for (uint32_t i = 0; i < m->frame_count; ++i) {
     const hycol_frame_f32* f = &m->frames[i];
-    float s, c;
-    hycol_sincosf(q[f->joint], &s, &c);
+    const float s = d->joint_sin[f->joint], c = d->joint_cos[f->joint];
     const float one_minus_c = 1.0f - c;
     float local[9];
     for (uint32_t k = 0; k < 9u; ++k) local[k] = f->a[k] + s * f->b[k] + one_minus_c * f->c[k];
@@ -375,13 +376,16 @@ static void evaluate_capsule_pairs(const hycol_model_f32* m, hycol_data_f32* d) 
 /* d = d̂(s ⊙ q_R) - d_off; the gradient only when the pair is active (the
  * backward pass costs as much as the forward one), else on demand in
  * hycol_pair_jacobian_f32. */
-static int32_t joint_space_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t index, const float* q) {
+static int32_t joint_space_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t index) {
   const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
   const hycol_mlp_f32* net = &m->networks[p->network];
-  float input[HYCOL_MLP_MAX_JOINTS], value, gradient[HYCOL_MLP_MAX_JOINTS];
-  for (uint32_t k = 0; k < p->joint_count; ++k) input[k] = (float)p->signs[k] * q[p->joints[k]];
+  float features[2u * HYCOL_MLP_MAX_JOINTS], value, gradient[HYCOL_MLP_MAX_JOINTS];
+  for (uint32_t k = 0; k < p->joint_count; ++k) {
+    features[k] = d->joint_cos[p->joints[k]];
+    features[p->joint_count + k] = (float)p->signs[k] * d->joint_sin[p->joints[k]];
+  }
   hycol_mlp_f32_scratch scratch;
-  int32_t rc = hycol_mlp_f32_forward(net, input, &scratch, &value);
+  int32_t rc = hycol_mlp_f32_forward_features(net, features, &scratch, &value);
   if (rc != HYCOL_MLP_OK) return rc == HYCOL_MLP_ERROR_INPUT ? HYCOL_ERROR_INPUT : HYCOL_ERROR_NUMERIC;
   const float distance = value - p->offset;
   d->distance[m->capsule_pair_count + index] = distance;
@@ -507,7 +511,7 @@ int32_t hycol_evaluate_f32(const hycol_model_f32* m, hycol_data_f32* d, const fl
   place_capsules(m, d);
   evaluate_capsule_pairs(m, d);
   for (uint32_t i = 0; i < m->joint_space_pair_count; ++i) {
-    const int32_t rc = joint_space_pair(m, d, i, q);
+    const int32_t rc = joint_space_pair(m, d, i);
     if (rc != HYCOL_OK) return fail(d, rc);
   }
 

@@ -7,6 +7,12 @@
 #include <random>
 
 #include "hycol/mlp.h"
+
+// A C header: its casts are C casts.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wold-style-cast"
+#include "hycol/fast_math_f32.h"
+#pragma GCC diagnostic pop
 #include "hycol/mlp.hpp"
 #include "test_support.hpp"
 
@@ -88,6 +94,43 @@ TEST(FirmwareMlp, RejectsBadInputWithoutWritingOutputs) {
   EXPECT_EQ(g[0], 7.0f);
   EXPECT_EQ(hycol_mlp_f32_evaluate(&pair.fw, q, &d, nullptr), HYCOL_MLP_OK) << "the gradient is optional";
   EXPECT_NE(d, 7.0f);
+}
+
+// From features: the value and gradient of the angles' own forward pass, bit
+// for bit, when the features are the library's own sines and cosines (a
+// mirror's sign applied to the sine); bad features refused.
+TEST(FirmwareMlp, ForwardFromFeaturesIsTheForwardPass) {
+  Pair pair = random_pair({6, 16, 8, 1}, 3);
+  pair.fw.parameters = pair.parameters.data();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> u(-7.0f, 7.0f);
+  for (int t = 0; t < 20000; ++t) {
+    float q[3], features[6], d_angles = 0, d_features = 0, g_angles[3], g_features[3];
+    for (int i = 0; i < 3; ++i) {
+      const float angle = u(rng), sign = i == 1 ? -1.0f : 1.0f;
+      float s, c;
+      hycol_sincosf(angle, &s, &c);
+      q[i] = sign * angle;
+      features[i] = c;
+      features[3 + i] = sign * s;
+    }
+    hycol_mlp_f32_scratch a, b;
+    ASSERT_EQ(hycol_mlp_f32_forward(&pair.fw, q, &a, &d_angles), HYCOL_MLP_OK);
+    ASSERT_EQ(hycol_mlp_f32_forward_features(&pair.fw, features, &b, &d_features), HYCOL_MLP_OK);
+    ASSERT_EQ(d_angles, d_features) << t;
+    ASSERT_EQ(hycol_mlp_f32_gradient(&pair.fw, &a, g_angles), HYCOL_MLP_OK);
+    ASSERT_EQ(hycol_mlp_f32_gradient(&pair.fw, &b, g_features), HYCOL_MLP_OK);
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(g_angles[i], g_features[i]) << t;
+  }
+  float features[6] = {1, 0, 0, 0, 1, 1}, d = 7.0f;
+  hycol_mlp_f32_scratch scratch;
+  EXPECT_EQ(hycol_mlp_f32_forward_features(&pair.fw, nullptr, &scratch, &d), HYCOL_MLP_ERROR_ARGUMENT);
+  EXPECT_EQ(hycol_mlp_f32_forward_features(&pair.fw, features, nullptr, &d), HYCOL_MLP_ERROR_ARGUMENT);
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 1.01f, -2.0f}) {
+    features[2] = bad;
+    EXPECT_EQ(hycol_mlp_f32_forward_features(&pair.fw, features, &scratch, &d), HYCOL_MLP_ERROR_INPUT) << bad;
+  }
+  EXPECT_EQ(d, 7.0f) << "output untouched on error";
 }
 
 }  // namespace

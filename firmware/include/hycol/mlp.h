@@ -27,11 +27,13 @@ enum {
   HYCOL_MLP_OK = 0,
   HYCOL_MLP_ERROR_ARGUMENT = -1,   /* a null pointer */
   HYCOL_MLP_ERROR_SHAPE = -2,      /* layer sizes outside the limits, input not 2 n, output not 1 */
-  HYCOL_MLP_ERROR_INPUT = -3,      /* a joint position that is not finite or beyond ±HYCOL_MLP_MAX_ANGLE */
+  HYCOL_MLP_ERROR_INPUT = -3,      /* a joint position that is not finite or beyond ±HYCOL_MLP_MAX_ANGLE,
+                                      or a feature beyond ±HYCOL_MLP_MAX_FEATURE */
   HYCOL_MLP_ERROR_NUMERIC = -4     /* a non-finite result (corrupt parameters) */
 };
 
 #define HYCOL_MLP_MAX_ANGLE 1000.0f /* rad: beyond this float cos/sin lose their meaning */
+#define HYCOL_MLP_MAX_FEATURE 1.001f /* a sine or cosine, with room for an approximation's rounding */
 
 /* A network's dense layers written out for its shape (`hycol generate`
  * writes one per shape into the float tables: the widths as constants, the
@@ -87,6 +89,12 @@ typedef struct {
 /* d̂(q) into *distance, the activations into *scratch. */
 int32_t hycol_mlp_f32_forward(const hycol_mlp_f32* net, const float* q, hycol_mlp_f32_scratch* scratch,
                               float* distance);
+
+/* The same from the features [cos q, sin q] (2 n values, cosines first) a
+ * caller already has: the model takes them from its forward kinematics'
+ * sines and cosines (sin(-q) = -sin q: a mirror's signs are exact). */
+int32_t hycol_mlp_f32_forward_features(const hycol_mlp_f32* net, const float* features, hycol_mlp_f32_scratch* scratch,
+                                       float* distance);
 
 /* ∂d̂/∂q (n values) from the scratch of a forward pass of the same network. */
 int32_t hycol_mlp_f32_gradient(const hycol_mlp_f32* net, const hycol_mlp_f32_scratch* scratch, float* gradient);

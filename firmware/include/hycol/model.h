@@ -192,7 +192,9 @@ typedef struct {
   uint32_t saturated;                       /* bit j: tau[j] was saturated */
   uint32_t faults[HYCOL_FAULT_KINDS];       /* errors counted by kind (-code) */
   const hycol_model_f32* validated;         /* the tables last validated with this data (see below) */
-  /* scratch: frame placements, capsules in the world */
+  /* scratch: the joints' sines and cosines, frame placements, capsules in the world */
+  float joint_sin[HYCOL_MAX_JOINTS];
+  float joint_cos[HYCOL_MAX_JOINTS];
   float frame_r[HYCOL_MAX_FRAMES][9];
   float frame_p[HYCOL_MAX_FRAMES][3];
   float frame_axis[HYCOL_MAX_FRAMES][3];   /* the frame's joint axis z in the world */
