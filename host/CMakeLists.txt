@@ -45,6 +45,7 @@ add_library(hycol_host
   src/validation.cpp
   src/c_table_writer.cpp
   src/mlp_c_writer.cpp
+  src/kinematics_c_writer.cpp
   src/c_text.cpp
   src/gateway_c_writer.cpp
   src/gateway_tables.cpp

@@ -171,6 +171,10 @@ static void transform(const float* r, const float* p, const float* v, float* out
 /* Each joint's sine and cosine once: FK and the networks' features share them. */
 static void forward_kinematics(const hycol_model_f32* m, hycol_data_f32* d, const float* q) {
   for (uint32_t j = 0; j < m->joint_count; ++j) hycol_sincosf(q[j], &d->joint_sin[j], &d->joint_cos[j]);
+  if (m->forward_kinematics != 0) {
+    m->forward_kinematics(d->joint_sin, d->joint_cos, d->frame_r, d->frame_p, d->frame_axis, d->frame_moment);
+    return;
+  }
   for (uint32_t i = 0; i < m->frame_count; ++i) {
     const hycol_frame_f32* f = &m->frames[i];
     const float s = d->joint_sin[f->joint], c = d->joint_cos[f->joint];

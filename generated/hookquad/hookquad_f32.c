@@ -632,6 +632,337 @@ static const float hookquad_torque_limit[12] = {
     2.7f, 2.7f, 2.7f, 2.7f, 2.7f, 2.7f,
 };
 
+/* The frames' placements (hycol_forward_kinematics_f32): R = R_parent (a + sin q b + (1 - cos q) c),
+ * p = p_parent + R_parent origin, the joint axis z = R axis and o x z, for the frames above. Entries
+ * of R that are zero for every q are not multiplied. */
+static void hookquad_forward_kinematics(const float* joint_sin, const float* joint_cos,
+    float (*restrict r)[9], float (*restrict p)[3], float (*restrict z)[3], float (*restrict moment)[3]) {
+  {/* frame 0 */
+    const float s = joint_sin[0];
+    const float one_minus_c = 1.0f - joint_cos[0];
+    const float l0 = 1.0f;
+    const float l4 = 1.0f + one_minus_c * -1.0f;
+    const float l5 = s * -1.0f;
+    const float l7 = s * 1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[0][0] = l0;
+    r[0][1] = 0.0f;
+    r[0][2] = 0.0f;
+    r[0][3] = 0.0f;
+    r[0][4] = l4;
+    r[0][5] = l5;
+    r[0][6] = 0.0f;
+    r[0][7] = l7;
+    r[0][8] = l8;
+    p[0][0] = 0.14f;
+    p[0][1] = 0.085f;
+    p[0][2] = 0.0f;
+    z[0][0] = r[0][0] * 1.0f;
+    z[0][1] = 0.0f;
+    z[0][2] = 0.0f;
+    moment[0][0] = p[0][1] * z[0][2] - p[0][2] * z[0][1];
+    moment[0][1] = p[0][2] * z[0][0] - p[0][0] * z[0][2];
+    moment[0][2] = p[0][0] * z[0][1] - p[0][1] * z[0][0];
+  }
+  {/* frame 1 */
+    const float s = joint_sin[1];
+    const float one_minus_c = 1.0f - joint_cos[1];
+    const float l0 = 1.0f + one_minus_c * -1.0f;
+    const float l2 = s * 1.0f;
+    const float l4 = 1.0f;
+    const float l6 = s * -1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[1][0] = r[0][0] * l0;
+    r[1][1] = 0.0f;
+    r[1][2] = r[0][0] * l2;
+    p[1][0] = p[0][0];
+    r[1][3] = r[0][5] * l6;
+    r[1][4] = r[0][4] * l4;
+    r[1][5] = r[0][5] * l8;
+    p[1][1] = p[0][1];
+    r[1][6] = r[0][8] * l6;
+    r[1][7] = r[0][7] * l4;
+    r[1][8] = r[0][8] * l8;
+    p[1][2] = p[0][2];
+    z[1][0] = 0.0f;
+    z[1][1] = r[1][4] * 1.0f;
+    z[1][2] = r[1][7] * 1.0f;
+    moment[1][0] = p[1][1] * z[1][2] - p[1][2] * z[1][1];
+    moment[1][1] = p[1][2] * z[1][0] - p[1][0] * z[1][2];
+    moment[1][2] = p[1][0] * z[1][1] - p[1][1] * z[1][0];
+  }
+  {/* frame 2 */
+    const float s = joint_sin[2];
+    const float one_minus_c = 1.0f - joint_cos[2];
+    const float l0 = 1.0f + one_minus_c * -1.0f;
+    const float l2 = s * 1.0f;
+    const float l4 = 1.0f;
+    const float l6 = s * -1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[2][0] = r[1][0] * l0 + r[1][2] * l6;
+    r[2][1] = 0.0f;
+    r[2][2] = r[1][0] * l2 + r[1][2] * l8;
+    p[2][0] = r[1][2] * -0.16f + p[1][0];
+    r[2][3] = r[1][3] * l0 + r[1][5] * l6;
+    r[2][4] = r[1][4] * l4;
+    r[2][5] = r[1][3] * l2 + r[1][5] * l8;
+    p[2][1] = r[1][4] * 0.065f + r[1][5] * -0.16f + p[1][1];
+    r[2][6] = r[1][6] * l0 + r[1][8] * l6;
+    r[2][7] = r[1][7] * l4;
+    r[2][8] = r[1][6] * l2 + r[1][8] * l8;
+    p[2][2] = r[1][7] * 0.065f + r[1][8] * -0.16f + p[1][2];
+    z[2][0] = 0.0f;
+    z[2][1] = r[2][4] * 1.0f;
+    z[2][2] = r[2][7] * 1.0f;
+    moment[2][0] = p[2][1] * z[2][2] - p[2][2] * z[2][1];
+    moment[2][1] = p[2][2] * z[2][0] - p[2][0] * z[2][2];
+    moment[2][2] = p[2][0] * z[2][1] - p[2][1] * z[2][0];
+  }
+  {/* frame 3 */
+    const float s = joint_sin[3];
+    const float one_minus_c = 1.0f - joint_cos[3];
+    const float l0 = 1.0f;
+    const float l4 = 1.0f + one_minus_c * -1.0f;
+    const float l5 = s * -1.0f;
+    const float l7 = s * 1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[3][0] = l0;
+    r[3][1] = 0.0f;
+    r[3][2] = 0.0f;
+    r[3][3] = 0.0f;
+    r[3][4] = l4;
+    r[3][5] = l5;
+    r[3][6] = 0.0f;
+    r[3][7] = l7;
+    r[3][8] = l8;
+    p[3][0] = 0.14f;
+    p[3][1] = -0.085f;
+    p[3][2] = 0.0f;
+    z[3][0] = r[3][0] * 1.0f;
+    z[3][1] = 0.0f;
+    z[3][2] = 0.0f;
+    moment[3][0] = p[3][1] * z[3][2] - p[3][2] * z[3][1];
+    moment[3][1] = p[3][2] * z[3][0] - p[3][0] * z[3][2];
+    moment[3][2] = p[3][0] * z[3][1] - p[3][1] * z[3][0];
+  }
+  {/* frame 4 */
+    const float s = joint_sin[4];
+    const float one_minus_c = 1.0f - joint_cos[4];
+    const float l0 = 1.0f + one_minus_c * -1.0f;
+    const float l2 = s * 1.0f;
+    const float l4 = 1.0f;
+    const float l6 = s * -1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[4][0] = r[3][0] * l0;
+    r[4][1] = 0.0f;
+    r[4][2] = r[3][0] * l2;
+    p[4][0] = p[3][0];
+    r[4][3] = r[3][5] * l6;
+    r[4][4] = r[3][4] * l4;
+    r[4][5] = r[3][5] * l8;
+    p[4][1] = p[3][1];
+    r[4][6] = r[3][8] * l6;
+    r[4][7] = r[3][7] * l4;
+    r[4][8] = r[3][8] * l8;
+    p[4][2] = p[3][2];
+    z[4][0] = 0.0f;
+    z[4][1] = r[4][4] * 1.0f;
+    z[4][2] = r[4][7] * 1.0f;
+    moment[4][0] = p[4][1] * z[4][2] - p[4][2] * z[4][1];
+    moment[4][1] = p[4][2] * z[4][0] - p[4][0] * z[4][2];
+    moment[4][2] = p[4][0] * z[4][1] - p[4][1] * z[4][0];
+  }
+  {/* frame 5 */
+    const float s = joint_sin[5];
+    const float one_minus_c = 1.0f - joint_cos[5];
+    const float l0 = 1.0f + one_minus_c * -1.0f;
+    const float l2 = s * 1.0f;
+    const float l4 = 1.0f;
+    const float l6 = s * -1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[5][0] = r[4][0] * l0 + r[4][2] * l6;
+    r[5][1] = 0.0f;
+    r[5][2] = r[4][0] * l2 + r[4][2] * l8;
+    p[5][0] = r[4][2] * -0.16f + p[4][0];
+    r[5][3] = r[4][3] * l0 + r[4][5] * l6;
+    r[5][4] = r[4][4] * l4;
+    r[5][5] = r[4][3] * l2 + r[4][5] * l8;
+    p[5][1] = r[4][4] * -0.065f + r[4][5] * -0.16f + p[4][1];
+    r[5][6] = r[4][6] * l0 + r[4][8] * l6;
+    r[5][7] = r[4][7] * l4;
+    r[5][8] = r[4][6] * l2 + r[4][8] * l8;
+    p[5][2] = r[4][7] * -0.065f + r[4][8] * -0.16f + p[4][2];
+    z[5][0] = 0.0f;
+    z[5][1] = r[5][4] * 1.0f;
+    z[5][2] = r[5][7] * 1.0f;
+    moment[5][0] = p[5][1] * z[5][2] - p[5][2] * z[5][1];
+    moment[5][1] = p[5][2] * z[5][0] - p[5][0] * z[5][2];
+    moment[5][2] = p[5][0] * z[5][1] - p[5][1] * z[5][0];
+  }
+  {/* frame 6 */
+    const float s = joint_sin[6];
+    const float one_minus_c = 1.0f - joint_cos[6];
+    const float l0 = 1.0f;
+    const float l4 = 1.0f + one_minus_c * -1.0f;
+    const float l5 = s * -1.0f;
+    const float l7 = s * 1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[6][0] = l0;
+    r[6][1] = 0.0f;
+    r[6][2] = 0.0f;
+    r[6][3] = 0.0f;
+    r[6][4] = l4;
+    r[6][5] = l5;
+    r[6][6] = 0.0f;
+    r[6][7] = l7;
+    r[6][8] = l8;
+    p[6][0] = -0.14f;
+    p[6][1] = 0.085f;
+    p[6][2] = 0.0f;
+    z[6][0] = r[6][0] * 1.0f;
+    z[6][1] = 0.0f;
+    z[6][2] = 0.0f;
+    moment[6][0] = p[6][1] * z[6][2] - p[6][2] * z[6][1];
+    moment[6][1] = p[6][2] * z[6][0] - p[6][0] * z[6][2];
+    moment[6][2] = p[6][0] * z[6][1] - p[6][1] * z[6][0];
+  }
+  {/* frame 7 */
+    const float s = joint_sin[7];
+    const float one_minus_c = 1.0f - joint_cos[7];
+    const float l0 = 1.0f + one_minus_c * -1.0f;
+    const float l2 = s * 1.0f;
+    const float l4 = 1.0f;
+    const float l6 = s * -1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[7][0] = r[6][0] * l0;
+    r[7][1] = 0.0f;
+    r[7][2] = r[6][0] * l2;
+    p[7][0] = p[6][0];
+    r[7][3] = r[6][5] * l6;
+    r[7][4] = r[6][4] * l4;
+    r[7][5] = r[6][5] * l8;
+    p[7][1] = p[6][1];
+    r[7][6] = r[6][8] * l6;
+    r[7][7] = r[6][7] * l4;
+    r[7][8] = r[6][8] * l8;
+    p[7][2] = p[6][2];
+    z[7][0] = 0.0f;
+    z[7][1] = r[7][4] * 1.0f;
+    z[7][2] = r[7][7] * 1.0f;
+    moment[7][0] = p[7][1] * z[7][2] - p[7][2] * z[7][1];
+    moment[7][1] = p[7][2] * z[7][0] - p[7][0] * z[7][2];
+    moment[7][2] = p[7][0] * z[7][1] - p[7][1] * z[7][0];
+  }
+  {/* frame 8 */
+    const float s = joint_sin[8];
+    const float one_minus_c = 1.0f - joint_cos[8];
+    const float l0 = 1.0f + one_minus_c * -1.0f;
+    const float l2 = s * 1.0f;
+    const float l4 = 1.0f;
+    const float l6 = s * -1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[8][0] = r[7][0] * l0 + r[7][2] * l6;
+    r[8][1] = 0.0f;
+    r[8][2] = r[7][0] * l2 + r[7][2] * l8;
+    p[8][0] = r[7][2] * -0.16f + p[7][0];
+    r[8][3] = r[7][3] * l0 + r[7][5] * l6;
+    r[8][4] = r[7][4] * l4;
+    r[8][5] = r[7][3] * l2 + r[7][5] * l8;
+    p[8][1] = r[7][4] * 0.065f + r[7][5] * -0.16f + p[7][1];
+    r[8][6] = r[7][6] * l0 + r[7][8] * l6;
+    r[8][7] = r[7][7] * l4;
+    r[8][8] = r[7][6] * l2 + r[7][8] * l8;
+    p[8][2] = r[7][7] * 0.065f + r[7][8] * -0.16f + p[7][2];
+    z[8][0] = 0.0f;
+    z[8][1] = r[8][4] * 1.0f;
+    z[8][2] = r[8][7] * 1.0f;
+    moment[8][0] = p[8][1] * z[8][2] - p[8][2] * z[8][1];
+    moment[8][1] = p[8][2] * z[8][0] - p[8][0] * z[8][2];
+    moment[8][2] = p[8][0] * z[8][1] - p[8][1] * z[8][0];
+  }
+  {/* frame 9 */
+    const float s = joint_sin[9];
+    const float one_minus_c = 1.0f - joint_cos[9];
+    const float l0 = 1.0f;
+    const float l4 = 1.0f + one_minus_c * -1.0f;
+    const float l5 = s * -1.0f;
+    const float l7 = s * 1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[9][0] = l0;
+    r[9][1] = 0.0f;
+    r[9][2] = 0.0f;
+    r[9][3] = 0.0f;
+    r[9][4] = l4;
+    r[9][5] = l5;
+    r[9][6] = 0.0f;
+    r[9][7] = l7;
+    r[9][8] = l8;
+    p[9][0] = -0.14f;
+    p[9][1] = -0.085f;
+    p[9][2] = 0.0f;
+    z[9][0] = r[9][0] * 1.0f;
+    z[9][1] = 0.0f;
+    z[9][2] = 0.0f;
+    moment[9][0] = p[9][1] * z[9][2] - p[9][2] * z[9][1];
+    moment[9][1] = p[9][2] * z[9][0] - p[9][0] * z[9][2];
+    moment[9][2] = p[9][0] * z[9][1] - p[9][1] * z[9][0];
+  }
+  {/* frame 10 */
+    const float s = joint_sin[10];
+    const float one_minus_c = 1.0f - joint_cos[10];
+    const float l0 = 1.0f + one_minus_c * -1.0f;
+    const float l2 = s * 1.0f;
+    const float l4 = 1.0f;
+    const float l6 = s * -1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[10][0] = r[9][0] * l0;
+    r[10][1] = 0.0f;
+    r[10][2] = r[9][0] * l2;
+    p[10][0] = p[9][0];
+    r[10][3] = r[9][5] * l6;
+    r[10][4] = r[9][4] * l4;
+    r[10][5] = r[9][5] * l8;
+    p[10][1] = p[9][1];
+    r[10][6] = r[9][8] * l6;
+    r[10][7] = r[9][7] * l4;
+    r[10][8] = r[9][8] * l8;
+    p[10][2] = p[9][2];
+    z[10][0] = 0.0f;
+    z[10][1] = r[10][4] * 1.0f;
+    z[10][2] = r[10][7] * 1.0f;
+    moment[10][0] = p[10][1] * z[10][2] - p[10][2] * z[10][1];
+    moment[10][1] = p[10][2] * z[10][0] - p[10][0] * z[10][2];
+    moment[10][2] = p[10][0] * z[10][1] - p[10][1] * z[10][0];
+  }
+  {/* frame 11 */
+    const float s = joint_sin[11];
+    const float one_minus_c = 1.0f - joint_cos[11];
+    const float l0 = 1.0f + one_minus_c * -1.0f;
+    const float l2 = s * 1.0f;
+    const float l4 = 1.0f;
+    const float l6 = s * -1.0f;
+    const float l8 = 1.0f + one_minus_c * -1.0f;
+    r[11][0] = r[10][0] * l0 + r[10][2] * l6;
+    r[11][1] = 0.0f;
+    r[11][2] = r[10][0] * l2 + r[10][2] * l8;
+    p[11][0] = r[10][2] * -0.16f + p[10][0];
+    r[11][3] = r[10][3] * l0 + r[10][5] * l6;
+    r[11][4] = r[10][4] * l4;
+    r[11][5] = r[10][3] * l2 + r[10][5] * l8;
+    p[11][1] = r[10][4] * -0.065f + r[10][5] * -0.16f + p[10][1];
+    r[11][6] = r[10][6] * l0 + r[10][8] * l6;
+    r[11][7] = r[10][7] * l4;
+    r[11][8] = r[10][6] * l2 + r[10][8] * l8;
+    p[11][2] = r[10][7] * -0.065f + r[10][8] * -0.16f + p[10][2];
+    z[11][0] = 0.0f;
+    z[11][1] = r[11][4] * 1.0f;
+    z[11][2] = r[11][7] * 1.0f;
+    moment[11][0] = p[11][1] * z[11][2] - p[11][2] * z[11][1];
+    moment[11][1] = p[11][2] * z[11][0] - p[11][0] * z[11][2];
+    moment[11][2] = p[11][0] * z[11][1] - p[11][1] * z[11][0];
+  }
+}
+
 const hycol_model_f32 hycol_hookquad_f32 = {
     .info = &hycol_hookquad_info,
     .joint_count = 12,
@@ -650,4 +981,5 @@ const hycol_model_f32 hycol_hookquad_f32 = {
     .capsule_gains = {.d0 = 0.02f, .ke = 100.0f, .kv = 1.0f},
     .joint_space_gains = {.d0 = 0.2f, .ke = 2.0f, .kv = 0.05f},
     .torque_limit = hookquad_torque_limit,
+    .forward_kinematics = hookquad_forward_kinematics,
 };

@@ -7,10 +7,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <type_traits>
 
 #include "hycol/c_tables.hpp"
 #include "hycol/c_text.hpp"
 #include "hycol/gateway_c_writer.hpp"
+#include "hycol/kinematics_c_writer.hpp"
 #include "hycol/mlp_c_writer.hpp"
 #include "hycol/error.hpp"
 #include "hycol/safety_model.hpp"
@@ -347,6 +349,8 @@ std::string tables_file(const SafetyModelDescription& d, const Names& n, const M
            ", .kv_frac = " + std::to_string(gn.kv_frac);
     return s + "}";
   };
+  if constexpr (std::is_same_v<Number, float>)
+    if (!t.frames.empty()) o << forward_kinematics_f32_c(p, t);
   auto pointer = [&](bool present, const std::string& name) { return present ? p + name : std::string("0"); };
   o << "const hycol_model_" << suffix << " " << (fixed ? n.q : n.f32) << " = {\n"
     << "    .info = &" << n.info << ",\n"
@@ -370,8 +374,9 @@ std::string tables_file(const SafetyModelDescription& d, const Names& n, const M
     << "    .joint_space_pairs = " << pointer(!t.joint_space_pairs.empty(), "joint_space_pairs") << ",\n"
     << "    .capsule_gains = " << gains(t.capsule_gains) << ",\n"
     << "    .joint_space_gains = " << gains(t.joint_space_gains) << ",\n"
-    << "    .torque_limit = " << p << "torque_limit,\n"
-    << "};\n";
+    << "    .torque_limit = " << p << "torque_limit,\n";
+  if (!fixed && !t.frames.empty()) o << "    .forward_kinematics = " << p << "forward_kinematics,\n";
+  o << "};\n";
   return o.str();
 }
 

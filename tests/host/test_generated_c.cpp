@@ -207,4 +207,40 @@ TEST(GeneratedC, WrittenOutLayersGiveTheGenericLoopsBits) {
   }
 }
 
+// The written-out forward kinematics against the generic loop (the same
+// tables without it): equal frames (== : a product with a structural zero is
+// left out, so a zero's sign may differ), distances and torques.
+TEST(GeneratedC, WrittenOutKinematicsGiveTheGenericLoopsValues) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> angle(-3.5f, 3.5f), rate(-10.0f, 10.0f);
+  for (const auto& g : kModels) {
+    SCOPED_TRACE(g.name);
+    ASSERT_NE(g.f32->forward_kinematics, nullptr);
+    hycol_model_f32 generic = *g.f32;
+    generic.forward_kinematics = nullptr;
+    static hycol_data_f32 written_data, generic_data;
+    std::memset(&written_data, 0, sizeof written_data);
+    std::memset(&generic_data, 0, sizeof generic_data);
+    for (int sample = 0; sample < 20000; ++sample) {
+      float q[HYCOL_MAX_JOINTS] = {}, v[HYCOL_MAX_JOINTS] = {};
+      for (unsigned j = 0; j < g.joints; ++j) {
+        q[j] = angle(rng);
+        v[j] = rate(rng);
+      }
+      ASSERT_EQ(hycol_evaluate_f32(g.f32, &written_data, q, v), HYCOL_OK);
+      ASSERT_EQ(hycol_evaluate_f32(&generic, &generic_data, q, v), HYCOL_OK);
+      for (unsigned i = 0; i < g.f32->frame_count; ++i) {
+        for (int k = 0; k < 9; ++k) ASSERT_EQ(written_data.frame_r[i][k], generic_data.frame_r[i][k]) << "frame " << i;
+        for (int k = 0; k < 3; ++k) {
+          ASSERT_EQ(written_data.frame_p[i][k], generic_data.frame_p[i][k]) << "frame " << i;
+          ASSERT_EQ(written_data.frame_axis[i][k], generic_data.frame_axis[i][k]) << "frame " << i;
+          ASSERT_EQ(written_data.frame_moment[i][k], generic_data.frame_moment[i][k]) << "frame " << i;
+        }
+      }
+      for (unsigned i = 0; i < g.pairs; ++i) ASSERT_EQ(written_data.distance[i], generic_data.distance[i]) << "pair " << i;
+      for (unsigned j = 0; j < g.joints; ++j) ASSERT_EQ(written_data.tau[j], generic_data.tau[j]) << "joint " << j;
+    }
+  }
+}
+
 }  // namespace

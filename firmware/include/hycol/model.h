@@ -148,6 +148,13 @@ typedef struct {
   float kv; /* N·s/m or N·m·s/rad */
 } hycol_gains_f32;
 
+/* The frames' placements written out for one robot (`hycol generate`: its
+ * constants as literals, the terms with a zero constant left out; the values
+ * of the generic loop, tests/host/test_generated_c.cpp): from each joint's
+ * sine and cosine, every frame's R (row-major), p, joint axis z and o x z. */
+typedef void (*hycol_forward_kinematics_f32)(const float* joint_sin, const float* joint_cos, float (*frame_r)[9],
+                                             float (*frame_p)[3], float (*frame_axis)[3], float (*frame_moment)[3]);
+
 typedef struct {
   const hycol_model_info* info;
   uint8_t joint_count;
@@ -166,6 +173,7 @@ typedef struct {
   hycol_gains_f32 capsule_gains;
   hycol_gains_f32 joint_space_gains;
   const float* torque_limit; /* joint_count, N·m, > 0 */
+  hycol_forward_kinematics_f32 forward_kinematics; /* written out for these frames, or null: the generic loop */
 } hycol_model_f32;
 
 typedef struct {
