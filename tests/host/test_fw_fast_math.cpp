@@ -63,10 +63,10 @@ TEST(FastMathF32, TanhWithinBoundEverywhere) {
 TEST(FastMathF32, TanhPiecesMeetAtTheirJoints) {
   // The pieces share their end points, so tanh rises across a joint as it
   // does inside a piece: by float rounding at most one ulp of 1 (6e-8) down
-  // where tanh itself rises by less than that (measured: 3 joints of 36).
+  // where tanh itself rises by less than that.
   const float ulp = 1.0f - std::nextafter(1.0f, 0.0f);
-  for (int k = 1; k <= 36; ++k) {
-    const float joint = float(k) / 4;
+  for (int k = 1; k <= 144; ++k) {
+    const float joint = float(k) / 16;
     float before = hycol_tanhf(std::nextafter(joint, 0.0f));
     for (int step = 0; step < 64; ++step) {
       const float x = std::nextafter(joint, 0.0f) + float(step) * 1e-7f * joint;
@@ -77,17 +77,17 @@ TEST(FastMathF32, TanhPiecesMeetAtTheirJoints) {
   }
 }
 
-// The degree-5 interpolant of tanh through the Chebyshev–Lobatto points of
-// [k/4, (k+1)/4], coefficients in t = 4x - k, in long double.
-std::array<float, 6> tanh_piece(int k) {
-  constexpr int n = 6;
+// The cubic interpolant of tanh through the Chebyshev–Lobatto points of
+// [k/16, (k+1)/16], coefficients in t = 16x - k, in long double.
+std::array<float, 4> tanh_piece(int k) {
+  constexpr int n = 4;
   const long double pi = 3.141592653589793238462643383279502884L;
   long double a[n][n + 1];
   for (int i = 0; i < n; ++i) {
     const long double t = 0.5L - 0.5L * std::cos(i * pi / (n - 1));
     long double power = 1;
     for (int j = 0; j < n; ++j, power *= t) a[i][j] = power;
-    a[i][n] = std::tanh((k + t) / 4);
+    a[i][n] = std::tanh((k + t) / 16);
   }
   for (int col = 0; col < n; ++col) {  // Gauss–Jordan, partial pivoting
     int pivot = col;
@@ -100,18 +100,17 @@ std::array<float, 6> tanh_piece(int k) {
       for (int j = 0; j <= n; ++j) a[r][j] -= f * a[col][j];
     }
   }
-  std::array<float, 6> c{};
+  std::array<float, 4> c{};
   for (int i = 0; i < n; ++i) c[static_cast<std::size_t>(i)] = float(a[i][n] / a[i][i]);
   return c;
 }
 
 TEST(FastMathF32, TanhTableIsTheInterpolantItsCommentNames) {
   const bool print = std::getenv("HYCOL_PRINT_TANH_TABLE") != nullptr;
-  for (int k = 0; k < 36; ++k) {
+  for (int k = 0; k < 144; ++k) {
     const auto c = tanh_piece(k);
-    if (print) std::printf("    {%af, %af, %af, %af, %af, %af},\n", double(c[0]), double(c[1]), double(c[2]), double(c[3]),
-                           double(c[4]), double(c[5]));
-    for (std::size_t j = 0; j < 6; ++j) {
+    if (print) std::printf("    {%af, %af, %af, %af},\n", double(c[0]), double(c[1]), double(c[2]), double(c[3]));
+    for (std::size_t j = 0; j < 4; ++j) {
       const float stored = hycol_tanh_pieces_f32[k][j];
       // another libm's long double tanh may round a last bit differently
       EXPECT_LE(std::fabs(stored - c[j]), std::fabs(std::nextafter(c[j], INFINITY) - c[j]))

@@ -21,7 +21,7 @@ set(hycol_golden_pose_solo12 "1.5f,-2.2f,0.0f")
 # ------------------------------------------------------------------ host
 if(NOT CMAKE_CROSSCOMPILING)
   # Errors of libm and of the float path's sincos/tanh (hycol/fast_math_f32.h).
-  add_executable(hycol-fw-mathbench EXCLUDE_FROM_ALL math_bench.c)
+  add_executable(hycol-fw-mathbench EXCLUDE_FROM_ALL math_bench.c "${PROJECT_SOURCE_DIR}/firmware/src/fast_math_f32.c")
   set_target_properties(hycol-fw-mathbench PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   target_compile_options(hycol-fw-mathbench PRIVATE -Wall -Wextra)
   target_include_directories(hycol-fw-mathbench PRIVATE "${PROJECT_SOURCE_DIR}/firmware/include")
@@ -87,7 +87,7 @@ if("q" IN_LIST HYCOL_FW_PATHS)
 endif()
 
 # Elementary functions: cost per call (newlib vs hycol/fast_math_f32.h) and errors.
-hycol_qemu_executable(hycol-qemu-mathbench math_bench.c)
+hycol_qemu_executable(hycol-qemu-mathbench math_bench.c "${PROJECT_SOURCE_DIR}/firmware/src/fast_math_f32.c")
 target_compile_options(hycol-qemu-mathbench PRIVATE -Wall -Wextra)
 target_include_directories(hycol-qemu-mathbench PRIVATE "${PROJECT_SOURCE_DIR}/firmware/include")
 set_target_properties(hycol-qemu-mathbench PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
