@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "hycol/fast_math_f32.h"
+#include "mlp_f32_checked.h"
 
 static int shape_ok(const hycol_mlp_f32* net) {
   return hycol_mlp_shape_ok(net->layer_count, net->sizes);
@@ -59,15 +60,16 @@ int32_t hycol_mlp_f32_forward(const hycol_mlp_f32* net, const float* q, hycol_ml
   return forward_from_features(net, scratch, distance);
 }
 
-int32_t hycol_mlp_f32_forward_features(const hycol_mlp_f32* net, const float* features, hycol_mlp_f32_scratch* scratch,
-                                       float* distance) {
-  if (net == 0 || features == 0 || scratch == 0 || distance == 0 || net->parameters == 0)
-    return HYCOL_MLP_ERROR_ARGUMENT;
+int32_t hycol_mlp_f32_forward_features(const hycol_mlp_f32* net, hycol_mlp_f32_scratch* scratch, float* distance) {
+  if (net == 0 || scratch == 0 || distance == 0 || net->parameters == 0) return HYCOL_MLP_ERROR_ARGUMENT;
   if (!shape_ok(net)) return HYCOL_MLP_ERROR_SHAPE;
-  for (uint16_t i = 0; i < net->sizes[0]; ++i) {
+  return hycol_mlp_f32_forward_checked(net, scratch, distance);
+}
+
+int32_t hycol_mlp_f32_forward_checked(const hycol_mlp_f32* net, hycol_mlp_f32_scratch* scratch, float* distance) {
+  const float* features = scratch->activation[0];
+  for (uint16_t i = 0; i < net->sizes[0]; ++i)
     if (!(features[i] >= -HYCOL_MLP_MAX_FEATURE && features[i] <= HYCOL_MLP_MAX_FEATURE)) return HYCOL_MLP_ERROR_INPUT;
-    scratch->activation[0][i] = features[i];
-  }
   return forward_from_features(net, scratch, distance);
 }
 
@@ -105,6 +107,10 @@ static void backward_layers(const hycol_mlp_f32* net, const float (*act)[HYCOL_M
 int32_t hycol_mlp_f32_gradient(const hycol_mlp_f32* net, const hycol_mlp_f32_scratch* scratch, float* gradient) {
   if (net == 0 || scratch == 0 || gradient == 0 || net->parameters == 0) return HYCOL_MLP_ERROR_ARGUMENT;
   if (!shape_ok(net)) return HYCOL_MLP_ERROR_SHAPE;
+  return hycol_mlp_f32_gradient_checked(net, scratch, gradient);
+}
+
+int32_t hycol_mlp_f32_gradient_checked(const hycol_mlp_f32* net, const hycol_mlp_f32_scratch* scratch, float* gradient) {
   const uint16_t n = (uint16_t)(net->sizes[0] / 2u);
   const float(*act)[HYCOL_MLP_MAX_WIDTH] = scratch->activation;
   float delta[2u * HYCOL_MLP_MAX_JOINTS]; /* ∂d̂/∂[cos q, sin q] */

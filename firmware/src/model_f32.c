@@ -7,6 +7,7 @@
 #include "hycol/crc_stream.h"
 #include "hycol/fast_math_f32.h"
 #include "hycol/model.h"
+#include "mlp_f32_checked.h"
 
 /* ------------------------------------------------------------ checking */
 
@@ -383,13 +384,15 @@ static void evaluate_capsule_pairs(const hycol_model_f32* m, hycol_data_f32* d) 
 static int32_t joint_space_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t index) {
   const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
   const hycol_mlp_f32* net = &m->networks[p->network];
-  float features[2u * HYCOL_MLP_MAX_JOINTS], value, gradient[HYCOL_MLP_MAX_JOINTS];
+  float value, gradient[HYCOL_MLP_MAX_JOINTS];
+  hycol_mlp_f32_scratch scratch;
+  float* features = scratch.activation[0];
   for (uint32_t k = 0; k < p->joint_count; ++k) {
     features[k] = d->joint_cos[p->joints[k]];
     features[p->joint_count + k] = (float)p->signs[k] * d->joint_sin[p->joints[k]];
   }
-  hycol_mlp_f32_scratch scratch;
-  int32_t rc = hycol_mlp_f32_forward_features(net, features, &scratch, &value);
+  /* tables_ok has checked the network's shape */
+  int32_t rc = hycol_mlp_f32_forward_checked(net, &scratch, &value);
   if (rc != HYCOL_MLP_OK) return rc == HYCOL_MLP_ERROR_INPUT ? HYCOL_ERROR_INPUT : HYCOL_ERROR_NUMERIC;
   const float distance = value - p->offset;
   d->distance[m->capsule_pair_count + index] = distance;
@@ -397,7 +400,7 @@ static int32_t joint_space_pair(const hycol_model_f32* m, hycol_data_f32* d, uin
     for (uint32_t k = 0; k < p->joint_count; ++k) d->gradient[index][k] = 0.0f;
     return HYCOL_OK;
   }
-  rc = hycol_mlp_f32_gradient(net, &scratch, gradient);
+  rc = hycol_mlp_f32_gradient_checked(net, &scratch, gradient);
   if (rc != HYCOL_MLP_OK) return HYCOL_ERROR_NUMERIC;
   for (uint32_t k = 0; k < p->joint_count; ++k) d->gradient[index][k] = (float)p->signs[k] * gradient[k];
   return HYCOL_OK;

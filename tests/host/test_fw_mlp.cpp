@@ -2,6 +2,7 @@
 // reference (hycol::Mlp, double) on 100,000 random configurations per shape.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -116,21 +117,31 @@ TEST(FirmwareMlp, ForwardFromFeaturesIsTheForwardPass) {
     }
     hycol_mlp_f32_scratch a, b;
     ASSERT_EQ(hycol_mlp_f32_forward(&pair.fw, q, &a, &d_angles), HYCOL_MLP_OK);
-    ASSERT_EQ(hycol_mlp_f32_forward_features(&pair.fw, features, &b, &d_features), HYCOL_MLP_OK);
+    std::copy(features, features + 6, b.activation[0]);
+    ASSERT_EQ(hycol_mlp_f32_forward_features(&pair.fw, &b, &d_features), HYCOL_MLP_OK);
     ASSERT_EQ(d_angles, d_features) << t;
     ASSERT_EQ(hycol_mlp_f32_gradient(&pair.fw, &a, g_angles), HYCOL_MLP_OK);
     ASSERT_EQ(hycol_mlp_f32_gradient(&pair.fw, &b, g_features), HYCOL_MLP_OK);
     for (int i = 0; i < 3; ++i) ASSERT_EQ(g_angles[i], g_features[i]) << t;
   }
-  float features[6] = {1, 0, 0, 0, 1, 1}, d = 7.0f;
+  float d = 7.0f;
   hycol_mlp_f32_scratch scratch;
-  EXPECT_EQ(hycol_mlp_f32_forward_features(&pair.fw, nullptr, &scratch, &d), HYCOL_MLP_ERROR_ARGUMENT);
-  EXPECT_EQ(hycol_mlp_f32_forward_features(&pair.fw, features, nullptr, &d), HYCOL_MLP_ERROR_ARGUMENT);
+  const float features[6] = {1, 0, 0, 0, 1, 1};
+  std::copy(features, features + 6, scratch.activation[0]);
+  EXPECT_EQ(hycol_mlp_f32_forward_features(nullptr, &scratch, &d), HYCOL_MLP_ERROR_ARGUMENT);
+  EXPECT_EQ(hycol_mlp_f32_forward_features(&pair.fw, nullptr, &d), HYCOL_MLP_ERROR_ARGUMENT);
+  EXPECT_EQ(hycol_mlp_f32_forward_features(&pair.fw, &scratch, nullptr), HYCOL_MLP_ERROR_ARGUMENT);
+  hycol_mlp_f32 odd = pair.fw;
+  odd.sizes[0] = 5;
+  EXPECT_EQ(hycol_mlp_f32_forward_features(&odd, &scratch, &d), HYCOL_MLP_ERROR_SHAPE);
   for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 1.01f, -2.0f}) {
-    features[2] = bad;
-    EXPECT_EQ(hycol_mlp_f32_forward_features(&pair.fw, features, &scratch, &d), HYCOL_MLP_ERROR_INPUT) << bad;
+    scratch.activation[0][2] = bad;
+    EXPECT_EQ(hycol_mlp_f32_forward_features(&pair.fw, &scratch, &d), HYCOL_MLP_ERROR_INPUT) << bad;
   }
   EXPECT_EQ(d, 7.0f) << "output untouched on error";
+  scratch.activation[0][2] = 0.0f;
+  EXPECT_EQ(hycol_mlp_f32_forward_features(&pair.fw, &scratch, &d), HYCOL_MLP_OK);
+  EXPECT_NE(d, 7.0f);
 }
 
 }  // namespace

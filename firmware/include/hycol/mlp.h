@@ -90,11 +90,11 @@ typedef struct {
 int32_t hycol_mlp_f32_forward(const hycol_mlp_f32* net, const float* q, hycol_mlp_f32_scratch* scratch,
                               float* distance);
 
-/* The same from the features [cos q, sin q] (2 n values, cosines first) a
- * caller already has: the model takes them from its forward kinematics'
- * sines and cosines (sin(-q) = -sin q: a mirror's signs are exact). */
-int32_t hycol_mlp_f32_forward_features(const hycol_mlp_f32* net, const float* features, hycol_mlp_f32_scratch* scratch,
-                                       float* distance);
+/* The same from the features [cos q, sin q] (2 n values, cosines first)
+ * the caller wrote into scratch->activation[0]: the model takes them from
+ * its forward kinematics' sines and cosines (sin(-q) = -sin q: a mirror's
+ * signs are exact). */
+int32_t hycol_mlp_f32_forward_features(const hycol_mlp_f32* net, hycol_mlp_f32_scratch* scratch, float* distance);
 
 /* ∂d̂/∂q (n values) from the scratch of a forward pass of the same network. */
 int32_t hycol_mlp_f32_gradient(const hycol_mlp_f32* net, const hycol_mlp_f32_scratch* scratch, float* gradient);
