@@ -35,14 +35,19 @@ SECTIONS
     *libhycol_fw_can.a:*(.text .text.*)
     *libhycol_fw_model.a:model_f32.c.obj(.text .text.*)
     *libhycol_fw_model.a:mlp_f32.c.obj(.text .text.*)
+    *libhycol_fw_model.a:fast_math_f32.c.obj(.text .text.*)
+    /* the float tables' written-out kinematics and network layers
+     * (hycol generate); their tables stay in flash (.rodata) */
+    *libhycol_model_*.a:*_f32.c.obj(.text .text.*)
     *libhycol_stm32g474_drivers.a:fdcan.c.obj(.text .text.*)
     *libhycol_stm32g474_drivers.a:fdcan_message_ram.c.obj(.text .text.*)
     *can_board.c.obj(.text .text.*)
     *timers.c.obj(.text .text.*)
     *watchdog.c.obj(.text .text.*)
-    /* what the hot path calls in the toolchain's libraries: libm's sinf and
-     * cosf, libgcc's 64-bit division, newlib's memcpy and memset */
-    *libm.a:*(.text .text.*)
+    /* what the hot path calls in the toolchain's libraries: libgcc's 64-bit
+     * division, newlib's memcpy and memset. libm's sinf and cosf stay in
+     * flash: only hycol_sincosf's fallback beyond |x| = 128 calls them,
+     * and the model refuses |q| > HYCOL_MAX_ABS_Q = 100 first. */
     *libgcc.a:*(.text .text.*)
     *_nano.a:lib_a-memcpy.o(.text .text.*)
     *_nano.a:lib_a-memset.o(.text .text.*)
