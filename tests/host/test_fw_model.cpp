@@ -47,6 +47,7 @@ struct Worst {
 // The torque tolerance: 1e-4 relative to the size of what tau_j sums,
 // sum_i |f_i| max_k |J_ik| over the active pairs (the scale a float sum's
 // rounding error is relative to; tau_ref itself can be a near-cancellation),
+// plus 1e-5 |f_i| for a joint-space pair (below),
 // plus what the distance tolerance (1e-5 m or rad) becomes through the
 // stiffness, 1e-5 sum_i ke_i |J_ij|: near d0 the force -ke (d - d0) is small
 // and its relative error large. torque_error() <= 1 is within tolerance.
@@ -58,8 +59,15 @@ std::vector<double> torque_tolerance(const SafetyEvaluation& ref, const hycol_mo
     const double rate = v.size() ? ref.jacobian.row(i).dot(v) : 0.0;
     const double f = -double(g.ke) * (ref.distance[static_cast<std::size_t>(i)] - double(g.d0)) - double(g.kv) * rate;
     const double row_size = ref.jacobian.row(i).cwiseAbs().maxCoeff();
+    // A network's gradient is a sum that cancels where d̂ flattens (deep in
+    // collision) while its weights do not: its float error is absolute, not
+    // relative to the gradient. Measured on Solo-12's 100,000 configurations:
+    // 3e-6 where |∇d̂| = 0.028 (d = -1.61 rad, the 160,000-point shoulder);
+    // allowed 1e-5, 3x that.
+    const double gradient_floor = capsule ? 0.0 : 1e-5;
     for (int j = 0; j < m.joint_count; ++j)
-      allowed[static_cast<std::size_t>(j)] += 1e-4 * std::fabs(f) * row_size + 1e-5 * double(g.ke) * std::fabs(ref.jacobian(i, j));
+      allowed[static_cast<std::size_t>(j)] += std::fabs(f) * (1e-4 * row_size + gradient_floor) +
+                                              1e-5 * double(g.ke) * std::fabs(ref.jacobian(i, j));
   }
   return allowed;
 }
