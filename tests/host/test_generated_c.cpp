@@ -209,7 +209,10 @@ TEST(GeneratedC, WrittenOutLayersGiveTheGenericLoopsBits) {
 
 // The written-out forward kinematics against the generic loop (the same
 // tables without it): equal frames (== : a product with a structural zero is
-// left out, so a zero's sign may differ), distances and torques.
+// left out, so a zero's sign may differ), distances and torques. Equal on
+// this host, which does not fuse multiply-adds; where they are fused
+// (Cortex-M4F) a left-out term can move a fusion, and the golden vectors
+// compare that target with the host within their float tolerance.
 TEST(GeneratedC, WrittenOutKinematicsGiveTheGenericLoopsValues) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> angle(-3.5f, 3.5f), rate(-10.0f, 10.0f);

@@ -1,8 +1,8 @@
 /* Float elementary functions of the float model path.
  *
  * newlib's sinf/cosf/tanhf cost a few hundred instructions each on a
- * Cortex-M4F, and one Solo-12 evaluation needs 26 sines/cosines and 176
- * tanh: sine and cosine are the classic Cephes single-precision kernels with
+ * Cortex-M4F, and one Solo-12 evaluation needs 12 sines/cosines (one per
+ * joint, shared by FK and the networks) and 176 tanh: sine and cosine are the classic Cephes single-precision kernels with
  * a cheap range reduction, tanh a table of polynomial pieces.
  *
  * Error bounds (tests/host/test_fw_fast_math.cpp measures them against

@@ -149,9 +149,13 @@ typedef struct {
 } hycol_gains_f32;
 
 /* The frames' placements written out for one robot (`hycol generate`: its
- * constants as literals, the terms with a zero constant left out; the values
- * of the generic loop, tests/host/test_generated_c.cpp): from each joint's
- * sine and cosine, every frame's R (row-major), p, joint axis z and o x z. */
+ * constants as literals, the terms with a zero constant left out): from each
+ * joint's sine and cosine, every frame's R (row-major), p, joint axis z and
+ * o x z. The generic loop's values where multiply-adds are not fused
+ * (tests/host/test_generated_c.cpp, x86-64); with fused multiply-adds
+ * (Cortex-M4F) a left-out term can move a fusion, so within an ulp or so (the
+ * golden vectors compare the M4F with the host). Nothing checks that the
+ * function belongs to these frames: the generator writes both together. */
 typedef void (*hycol_forward_kinematics_f32)(const float* joint_sin, const float* joint_cos, float (*frame_r)[9],
                                              float (*frame_p)[3], float (*frame_axis)[3], float (*frame_moment)[3]);
 
