@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "hycol/c_table_writer.hpp"
+#include "hycol/error.hpp"
 
 namespace hycol {
 namespace {
@@ -44,6 +45,11 @@ std::string forward_kinematics_f32_c(const std::string& prefix, const FloatTable
   std::vector<std::array<bool, 9>> zero(t.frames.size());
   for (std::size_t i = 0; i < t.frames.size(); ++i) {
     const auto& f = t.frames[i];
+    // A parent's placement (and which of its entries are zero) must be
+    // written before its children's: the firmware's tables are in that order.
+    if (f.parent != 255 && f.parent >= i)
+      throw RuntimeFailure("forward_kinematics_f32_c: frame " + std::to_string(i) + "'s parent " +
+                           std::to_string(f.parent) + " is not an earlier frame");
     const std::string j = std::to_string(f.joint);
     bool uses_sin = false, uses_cos = false;
     std::array<bool, 9> local_zero{};

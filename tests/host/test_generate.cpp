@@ -16,6 +16,8 @@
 
 #include "hycol/c_table_writer.hpp"
 #include "hycol/c_tables.hpp"
+#include "hycol/error.hpp"
+#include "hycol/kinematics_c_writer.hpp"
 #include "hycol/kinematics.hpp"
 #include "hycol/mlp.h"  // the firmware capacities
 #include "hycol/safety_model.hpp"
@@ -47,6 +49,19 @@ std::vector<std::string> generated_files(const std::string& name) {
 TEST(CTables, Crc32IsZlibs) {
   EXPECT_EQ(hycol::crc32("123456789"), 0xCBF43926u);
   EXPECT_EQ(hycol::crc32(""), 0u);
+}
+
+// The written-out kinematics: a frame's parent must be written before it.
+TEST(CTables, KinematicsWriterRefusesAParentAfterItsChild) {
+  hycol::FloatTables t;
+  t.frames.resize(2);
+  t.frames[0].parent = 255;
+  t.frames[1].parent = 0;
+  EXPECT_NE(hycol::forward_kinematics_f32_c("x_", t).find("static void x_forward_kinematics("), std::string::npos);
+  t.frames[0].parent = 1;
+  EXPECT_THROW(hycol::forward_kinematics_f32_c("x_", t), hycol::RuntimeFailure);
+  t.frames[0].parent = 0;  // itself
+  EXPECT_THROW(hycol::forward_kinematics_f32_c("x_", t), hycol::RuntimeFailure);
 }
 
 TEST(CTables, FixedFormatRule) {
