@@ -378,21 +378,38 @@ static void evaluate_capsule_pairs(const hycol_model_f32* m, hycol_data_f32* d) 
   }
 }
 
+/* d̂(s ⊙ q_R) of a joint-space pair from the evaluation's shared sines and
+ * cosines (sin(-q) = -sin q: the signs are exact), activations in scratch;
+ * tables_ok has checked the network's shape. */
+static int32_t network_forward(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t index,
+                               hycol_mlp_f32_scratch* scratch, float* value) {
+  const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
+  float* features = scratch->activation[0];
+  for (uint32_t k = 0; k < p->joint_count; ++k) {
+    features[k] = d->joint_cos[p->joints[k]];
+    features[p->joint_count + k] = (float)p->signs[k] * d->joint_sin[p->joints[k]];
+  }
+  return hycol_mlp_f32_forward_checked(&m->networks[p->network], scratch, value);
+}
+
+/* ∂d/∂q_R (signs applied) from the scratch of network_forward. */
+static int32_t network_gradient(const hycol_model_f32* m, uint32_t index, const hycol_mlp_f32_scratch* scratch,
+                                float* gradient) {
+  const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
+  float g[HYCOL_MLP_MAX_JOINTS];
+  if (hycol_mlp_f32_gradient_checked(&m->networks[p->network], scratch, g) != HYCOL_MLP_OK) return HYCOL_ERROR_NUMERIC;
+  for (uint32_t k = 0; k < p->joint_count; ++k) gradient[k] = (float)p->signs[k] * g[k];
+  return HYCOL_OK;
+}
+
 /* d = d̂(s ⊙ q_R) - d_off; the gradient only when the pair is active (the
  * backward pass costs as much as the forward one), else on demand in
  * hycol_pair_jacobian_f32. */
 static int32_t joint_space_pair(const hycol_model_f32* m, hycol_data_f32* d, uint32_t index) {
   const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
-  const hycol_mlp_f32* net = &m->networks[p->network];
-  float value, gradient[HYCOL_MLP_MAX_JOINTS];
+  float value;
   hycol_mlp_f32_scratch scratch;
-  float* features = scratch.activation[0];
-  for (uint32_t k = 0; k < p->joint_count; ++k) {
-    features[k] = d->joint_cos[p->joints[k]];
-    features[p->joint_count + k] = (float)p->signs[k] * d->joint_sin[p->joints[k]];
-  }
-  /* tables_ok has checked the network's shape */
-  int32_t rc = hycol_mlp_f32_forward_checked(net, &scratch, &value);
+  const int32_t rc = network_forward(m, d, index, &scratch, &value);
   if (rc != HYCOL_MLP_OK) return rc == HYCOL_MLP_ERROR_INPUT ? HYCOL_ERROR_INPUT : HYCOL_ERROR_NUMERIC;
   const float distance = value - p->offset;
   d->distance[m->capsule_pair_count + index] = distance;
@@ -400,10 +417,7 @@ static int32_t joint_space_pair(const hycol_model_f32* m, hycol_data_f32* d, uin
     for (uint32_t k = 0; k < p->joint_count; ++k) d->gradient[index][k] = 0.0f;
     return HYCOL_OK;
   }
-  rc = hycol_mlp_f32_gradient_checked(net, &scratch, gradient);
-  if (rc != HYCOL_MLP_OK) return HYCOL_ERROR_NUMERIC;
-  for (uint32_t k = 0; k < p->joint_count; ++k) d->gradient[index][k] = (float)p->signs[k] * gradient[k];
-  return HYCOL_OK;
+  return network_gradient(m, index, &scratch, d->gradient[index]);
 }
 
 /* A Jacobian row as its non-zero terms: a capsule pair's joints are those
@@ -454,15 +468,13 @@ static void jacobian_terms(const hycol_model_f32* m, const hycol_data_f32* d, ui
   }
 }
 
-/* An inactive joint-space pair's gradient, from the q of the evaluation. */
+/* An inactive joint-space pair's gradient, from the sines and cosines of the last evaluation. */
 static int32_t joint_space_gradient(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t index,
                                     float* gradient) {
-  const hycol_joint_space_pair_f32* p = &m->joint_space_pairs[index];
-  float input[HYCOL_MLP_MAX_JOINTS], value, g[HYCOL_MLP_MAX_JOINTS];
-  for (uint32_t k = 0; k < p->joint_count; ++k) input[k] = (float)p->signs[k] * d->q[p->joints[k]];
-  if (hycol_mlp_f32_evaluate(&m->networks[p->network], input, &value, g) != HYCOL_MLP_OK) return HYCOL_ERROR_NUMERIC;
-  for (uint32_t k = 0; k < p->joint_count; ++k) gradient[k] = (float)p->signs[k] * g[k];
-  return HYCOL_OK;
+  float value;
+  hycol_mlp_f32_scratch scratch;
+  if (network_forward(m, d, index, &scratch, &value) != HYCOL_MLP_OK) return HYCOL_ERROR_NUMERIC;
+  return network_gradient(m, index, &scratch, gradient);
 }
 
 int32_t hycol_pair_jacobian_f32(const hycol_model_f32* m, const hycol_data_f32* d, uint32_t pair, float* row) {
